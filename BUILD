@@ -1,0 +1,1 @@
+# granular: level-set DEM and DEM toolkit. See README.md.
