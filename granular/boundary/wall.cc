@@ -1,0 +1,99 @@
+#include "granular/boundary/wall.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace granular {
+
+Wall Wall::Plane(const Eigen::Vector3d& point, const Eigen::Vector3d& normal) {
+  Wall wall;
+  wall.shape_ = WallShape::kPlane;
+  wall.point0_ = wall.point_ = point;
+  wall.normal0_ = wall.normal_ = normal.normalized();
+  wall.edge0_ = wall.edge_ = Eigen::Vector3d::Zero();
+  return wall;
+}
+
+Wall Wall::Plate(const Eigen::Vector3d& center, const Eigen::Vector3d& normal,
+                 const Eigen::Vector3d& edge_direction, double half_length, double half_width) {
+  Wall wall = Plane(center, normal);
+  wall.shape_ = WallShape::kPlate;
+  const Eigen::Vector3d edge =
+      (edge_direction - edge_direction.dot(wall.normal_) * wall.normal_).normalized();
+  wall.edge0_ = wall.edge_ = edge;
+  wall.half_length_ = half_length;
+  wall.half_width_ = half_width;
+  return wall;
+}
+
+Wall Wall::CylinderInside(const Eigen::Vector3d& axis_point, const Eigen::Vector3d& axis,
+                          double radius) {
+  Wall wall = Plane(axis_point, axis);  // normal_ holds the axis direction
+  wall.shape_ = WallShape::kCylinderInside;
+  wall.radius_ = radius;
+  return wall;
+}
+
+void Wall::UpdatePose(double time) {
+  if (!has_rotation_) return;
+  const Eigen::Matrix3d rotation = rotation_.RotationAt(time);
+  point_ = rotation_.center + rotation * (point0_ - rotation_.center);
+  normal_ = rotation * normal0_;
+  edge_ = rotation * edge0_;
+}
+
+WallProximity Wall::Proximity(const Eigen::Vector3d& x) const {
+  WallProximity result;
+  switch (shape_) {
+    case WallShape::kPlane: {
+      result.distance = (x - point_).dot(normal_);
+      result.normal = normal_;
+      result.wall_point = x - result.distance * normal_;
+      return result;
+    }
+    case WallShape::kPlate: {
+      const Eigen::Vector3d offset = x - point_;
+      const Eigen::Vector3d width_direction = normal_.cross(edge_);
+      const double along = std::clamp(offset.dot(edge_), -half_length_, half_length_);
+      const double across = std::clamp(offset.dot(width_direction), -half_width_, half_width_);
+      result.wall_point = point_ + along * edge_ + across * width_direction;
+      const Eigen::Vector3d to_centre = x - result.wall_point;
+      const double height = offset.dot(normal_);
+      const double distance = to_centre.norm();
+      // Over the face the contact is with the face; past an edge, with the edge line.
+      if (distance <= std::abs(height) * (1.0 + 1e-12) || distance == 0.0) {
+        result.distance = height;
+        result.normal = normal_;
+      } else {
+        result.distance = distance;
+        result.normal = to_centre / distance;
+      }
+      return result;
+    }
+    case WallShape::kCylinderInside: {
+      const Eigen::Vector3d offset = x - point_;
+      const Eigen::Vector3d radial = offset - offset.dot(normal_) * normal_;
+      const double rho = radial.norm();
+      // On the axis every direction is equally far; pick one deterministically.
+      const Eigen::Vector3d outward =
+          rho > 0.0 ? Eigen::Vector3d(radial / rho) : normal_.unitOrthogonal();
+      result.distance = radius_ - rho;
+      result.normal = -outward;
+      result.wall_point = x + result.distance * outward;
+      return result;
+    }
+  }
+  return result;
+}
+
+Eigen::Vector3d Wall::AngularVelocity(double time) const {
+  if (!has_rotation_) return Eigen::Vector3d::Zero();
+  return rotation_.SpeedAt(time) * rotation_.axis;
+}
+
+Eigen::Vector3d Wall::VelocityAt(const Eigen::Vector3d& x, double time) const {
+  if (!has_rotation_) return Eigen::Vector3d::Zero();
+  return AngularVelocity(time).cross(x - rotation_.center);
+}
+
+}  // namespace granular

@@ -1,0 +1,76 @@
+// wall.h -- rigid walls: planes, finite plates and the inside of a cylinder, optionally turning
+// about an axis at a prescribed rate (the rotating drum). SI units, world frame.
+#ifndef GRANULAR_BOUNDARY_WALL_H_
+#define GRANULAR_BOUNDARY_WALL_H_
+
+#include <string>
+
+#include "Eigen/Core"
+#include "Eigen/Geometry"
+
+namespace granular {
+
+enum class WallShape { kPlane, kPlate, kCylinderInside };
+
+struct PrescribedRotationMotion {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();  // [m]
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();   // unit
+  double angular_speed = 0.0;                         // [rad/s]
+  double start_time = 0.0;                            // [s]
+
+  double AngleAt(double time) const {
+    return time > start_time ? angular_speed * (time - start_time) : 0.0;
+  }
+  double SpeedAt(double time) const { return time >= start_time ? angular_speed : 0.0; }
+  Eigen::Matrix3d RotationAt(double time) const {
+    return Eigen::AngleAxisd(AngleAt(time), axis).toRotationMatrix();
+  }
+};
+
+// Where a sphere centre stands relative to a wall.
+struct WallProximity {
+  double distance;              // centre to surface along `normal` [m]
+  Eigen::Vector3d normal;       // unit, from the wall towards the particle centre
+  Eigen::Vector3d wall_point;   // closest point of the wall surface [m]
+};
+
+class Wall {
+ public:
+  static Wall Plane(const Eigen::Vector3d& point, const Eigen::Vector3d& normal);
+  static Wall Plate(const Eigen::Vector3d& center, const Eigen::Vector3d& normal,
+                    const Eigen::Vector3d& edge_direction, double half_length, double half_width);
+  static Wall CylinderInside(const Eigen::Vector3d& axis_point, const Eigen::Vector3d& axis,
+                             double radius);
+
+  void set_rotation(const PrescribedRotationMotion& motion) {
+    rotation_ = motion;
+    has_rotation_ = true;
+  }
+  bool has_rotation() const { return has_rotation_; }
+  const PrescribedRotationMotion& rotation() const { return rotation_; }
+
+  // Moves the wall to its pose at `time` (walls without rotation stay put).
+  void UpdatePose(double time);
+
+  // Proximity of a point to the wall in its current pose.
+  WallProximity Proximity(const Eigen::Vector3d& x) const;
+
+  // Velocity of the wall material at a point [m/s].
+  Eigen::Vector3d VelocityAt(const Eigen::Vector3d& x, double time) const;
+  Eigen::Vector3d AngularVelocity(double time) const;
+
+  WallShape shape() const { return shape_; }
+
+ private:
+  WallShape shape_ = WallShape::kPlane;
+  // Reference pose (time 0) and current pose.
+  Eigen::Vector3d point0_, normal0_, edge0_;
+  Eigen::Vector3d point_, normal_, edge_;
+  double half_length_ = 0.0, half_width_ = 0.0, radius_ = 0.0;
+  PrescribedRotationMotion rotation_;
+  bool has_rotation_ = false;
+};
+
+}  // namespace granular
+
+#endif  // GRANULAR_BOUNDARY_WALL_H_

@@ -1,0 +1,58 @@
+#include "granular/boundary/wall.h"
+
+#include <cmath>
+
+#include "gtest/gtest.h"
+
+namespace granular {
+namespace {
+
+constexpr double kTolerance = 1e-15;  // exact geometry up to rounding of O(1e-3 m) values
+
+TEST(WallTest, PlaneDistanceAndNormal) {
+  const Wall wall = Wall::Plane(Eigen::Vector3d(0, 0, 1e-3), Eigen::Vector3d(0, 0, 2));
+  const WallProximity p = wall.Proximity(Eigen::Vector3d(5e-3, 1e-3, 1.5e-3));
+  EXPECT_NEAR(p.distance, 0.5e-3, kTolerance);
+  EXPECT_NEAR((p.normal - Eigen::Vector3d::UnitZ()).norm(), 0.0, kTolerance);
+}
+
+TEST(WallTest, PlateFaceAndEdge) {
+  const Wall plate = Wall::Plate(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(),
+                                 Eigen::Vector3d::UnitX(), 1e-3, 2e-3);
+  const WallProximity over_face = plate.Proximity(Eigen::Vector3d(0.5e-3, 1e-3, 0.3e-3));
+  EXPECT_NEAR(over_face.distance, 0.3e-3, kTolerance);
+  // Beyond the +x edge by 0.3 mm and 0.4 mm above: distance 0.5 mm to the edge line.
+  const WallProximity past_edge = plate.Proximity(Eigen::Vector3d(1.3e-3, 0, 0.4e-3));
+  EXPECT_NEAR(past_edge.distance, 0.5e-3, kTolerance);
+  EXPECT_NEAR(past_edge.normal.x(), 0.6, 1e-12);
+  EXPECT_NEAR(past_edge.normal.z(), 0.8, 1e-12);
+}
+
+TEST(WallTest, CylinderInsideAndRotationVelocity) {
+  Wall drum = Wall::CylinderInside(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitY(), 0.1);
+  const WallProximity p = drum.Proximity(Eigen::Vector3d(0.06, 0.01, -0.08));
+  EXPECT_NEAR(p.distance, 0.0, 1e-15);  // r = 0.1 exactly
+  EXPECT_NEAR(p.normal.x(), -0.6, 1e-12);
+  EXPECT_NEAR(p.normal.z(), 0.8, 1e-12);
+  PrescribedRotationMotion motion;
+  motion.axis = Eigen::Vector3d::UnitY();
+  motion.angular_speed = 0.2;
+  drum.set_rotation(motion);
+  // v = omega x r: |v| = omega * rho at the mantle.
+  EXPECT_NEAR(drum.VelocityAt(Eigen::Vector3d(0.1, 0, 0), 1.0).norm(), 0.02, 1e-15);
+}
+
+TEST(WallTest, RotatingPlaneFollowsPrescribedAngle) {
+  Wall wall = Wall::Plane(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ());
+  PrescribedRotationMotion motion;
+  motion.axis = Eigen::Vector3d::UnitY();
+  motion.angular_speed = M_PI / 2;  // a quarter turn per second
+  wall.set_rotation(motion);
+  wall.UpdatePose(1.0);
+  // Unit z rotated by +90 deg about y is +x.
+  const WallProximity p = wall.Proximity(Eigen::Vector3d(2e-3, 0, 0));
+  EXPECT_NEAR(p.distance, 2e-3, 1e-15);
+}
+
+}  // namespace
+}  // namespace granular

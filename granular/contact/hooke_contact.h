@@ -1,0 +1,60 @@
+// hooke_contact.h -- linear spring-dashpot normal force with a Coulomb-capped tangential spring
+// (thesis eq. 2.2-2.4, §3.3, App. C) and the collision-time formulas that go with it. SI units.
+//
+// Sign conventions: `normal` points from body 2 to body 1; forces returned act on body 1;
+// `relative_velocity` is v1 - v2 at the contact point, so v_n = relative_velocity . normal is
+// negative while approaching.
+#ifndef GRANULAR_CONTACT_HOOKE_CONTACT_H_
+#define GRANULAR_CONTACT_HOOKE_CONTACT_H_
+
+#include "Eigen/Core"
+#include "granular/contact/pair_parameters.h"
+
+namespace granular {
+
+// Normal damping coefficient that makes a binary linear collision return restitution e:
+//   gamma_n = -2 ln(e) sqrt(m* k_n / (pi^2 + ln^2 e))     (thesis §3.3).
+// e in (0, 1]; e = 1 gives 0.
+double NormalDampingFromRestitution(double restitution, double effective_mass,
+                                    double normal_stiffness);
+
+// Duration of a binary collision of the damped linear oscillator:
+//   t_c = pi / sqrt(k_n/m* - gamma_n^2 / (4 m*^2)).
+double DampedCollisionTime(double effective_mass, double normal_stiffness, double gamma_n);
+
+// Stability bound used by validation: the undamped period fraction, t_c(gamma = 0) = pi
+// sqrt(m*/k_n). Velocity Verlet is stable for dt < 2/omega = (2/pi) t_c; we refuse anything
+// above t_c / 5, well inside, because accuracy degrades long before stability is lost.
+double UndampedCollisionTime(double effective_mass, double normal_stiffness);
+
+// Per-contact state kept between steps: the accumulated tangential spring Delta s [m] and the
+// rolling-spring torque [N m] (epsd2).
+struct ContactHistory {
+  Eigen::Vector3d tangential_displacement = Eigen::Vector3d::Zero();
+  Eigen::Vector3d rolling_torque = Eigen::Vector3d::Zero();
+};
+
+struct ContactGeometry {
+  Eigen::Vector3d normal;             // unit, from body 2 to body 1
+  double overlap;                     // delta >= 0 [m]
+  Eigen::Vector3d relative_velocity;  // v1 - v2 at the contact point [m/s]
+  double effective_mass;              // m* = m1 m2 / (m1 + m2) [kg]
+};
+
+struct ContactForce {
+  Eigen::Vector3d normal_force;      // on body 1 [N]
+  Eigen::Vector3d tangential_force;  // on body 1 [N]
+};
+
+// Advances `history` by one step `dt` and returns the force on body 1.
+//   f_n = (k_n delta - gamma_n v_n) n
+//   Delta s <- R(Delta s) + v_t dt,   f_t = -k_t Delta s - gamma_t v_t,   |f_t| <= mu |f_n|
+// where R projects the old spring onto the new tangent plane keeping its length (the contact
+// frame rotates with the bodies). At the Coulomb cap the spring is reset so k_t |Delta s|
+// equals the cap (slip), as in LIGGGHTS.
+ContactForce HookeContactForce(const PairParameters& params, const ContactGeometry& geometry,
+                               double dt, ContactHistory& history);
+
+}  // namespace granular
+
+#endif  // GRANULAR_CONTACT_HOOKE_CONTACT_H_

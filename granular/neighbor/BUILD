@@ -1,0 +1,29 @@
+package(default_visibility = ["//visibility:public"])
+
+cc_library(
+    name = "periodic_box",
+    hdrs = ["periodic_box.h"],
+    deps = ["@system_libs//:eigen"],
+)
+
+cc_library(
+    name = "verlet_list",
+    srcs = ["verlet_list.cc"],
+    hdrs = ["verlet_list.h"],
+    deps = [
+        ":periodic_box",
+        "//granular/common:check",
+        "@system_libs//:eigen",
+    ],
+)
+
+cc_test(
+    name = "verlet_list_test",
+    size = "small",
+    srcs = ["verlet_list_test.cc"],
+    deps = [
+        ":verlet_list",
+        "//granular/common:rng",
+        "@system_libs//:gtest_main",
+    ],
+)

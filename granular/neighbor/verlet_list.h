@@ -1,0 +1,64 @@
+// verlet_list.h -- O(N) neighbour search: a cell list builds a Verlet list with a skin.
+//
+// Each pair within r_i + r_j + skin is stored once, under the particle that comes first in
+// memory order, as compressed rows (CSR). A transposed index gives every particle the pairs in
+// which it is the second member, in increasing pair order, so forces can be gathered per
+// particle in a fixed order: that is what makes results independent of the thread count.
+// Periodic pairs store the image shift that was the minimum image at build time; it stays valid
+// until the next build because positions are only wrapped at builds.
+#ifndef GRANULAR_NEIGHBOR_VERLET_LIST_H_
+#define GRANULAR_NEIGHBOR_VERLET_LIST_H_
+
+#include <cstdint>
+#include <vector>
+
+#include "Eigen/Core"
+#include "granular/neighbor/periodic_box.h"
+
+namespace granular {
+
+class VerletList {
+ public:
+  // Returns the order in which particles should be stored for locality: sorted by cell index,
+  // ties broken by `ids` so the order depends only on positions and ids, never on history.
+  static std::vector<int32_t> SpatialOrder(const std::vector<Eigen::Vector3d>& positions,
+                                           const std::vector<int64_t>& ids,
+                                           const PeriodicBox& box, double cell_size);
+
+  // Builds the list. `pairable[i] == 0` marks particles whose mutual pairs are skipped (two
+  // fixed wall particles never interact); a pair is kept if either member is pairable.
+  // Positions must already be wrapped into the box along periodic axes.
+  void Build(const std::vector<Eigen::Vector3d>& positions, const std::vector<double>& radii,
+             const std::vector<uint8_t>& pairable, const PeriodicBox& box, double skin);
+
+  // True once some particle has moved more than skin/2 since the last build (then a pair could
+  // have come into contact unseen).
+  bool NeedsRebuild(const std::vector<Eigen::Vector3d>& positions) const;
+
+  int64_t pair_count() const { return static_cast<int64_t>(second_.size()); }
+  // Pairs of particle i as first member: [row_begin(i), row_begin(i+1)).
+  int64_t row_begin(int32_t i) const { return row_offsets_[i]; }
+  int32_t second(int64_t pair) const { return second_[pair]; }
+  const Eigen::Vector3d& shift(int64_t pair) const { return shifts_[shift_index_[pair]]; }
+  // Pairs in which particle j is second member: transposed_[transposed_offsets_[j] ..].
+  int64_t transposed_begin(int32_t j) const { return transposed_offsets_[j]; }
+  int64_t transposed_pair(int64_t k) const { return transposed_pairs_[k]; }
+  int32_t first_of(int64_t pair) const { return first_[pair]; }
+  double cell_size() const { return cell_size_; }
+
+ private:
+  std::vector<int64_t> row_offsets_;
+  std::vector<int32_t> first_;
+  std::vector<int32_t> second_;
+  std::vector<uint8_t> shift_index_;
+  std::vector<Eigen::Vector3d> shifts_;  // the 27 image shifts
+  std::vector<int64_t> transposed_offsets_;
+  std::vector<int64_t> transposed_pairs_;
+  std::vector<Eigen::Vector3d> reference_positions_;
+  double skin_ = 0.0;
+  double cell_size_ = 0.0;
+};
+
+}  // namespace granular
+
+#endif  // GRANULAR_NEIGHBOR_VERLET_LIST_H_

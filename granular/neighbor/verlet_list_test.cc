@@ -1,0 +1,82 @@
+#include "granular/neighbor/verlet_list.h"
+
+#include <set>
+#include <utility>
+
+#include "granular/common/rng.h"
+#include "gtest/gtest.h"
+
+namespace granular {
+namespace {
+
+// The cell list must find exactly the pairs an O(N^2) minimum-image search finds.
+TEST(VerletListTest, MatchesBruteForceWithPeriodicImages) {
+  PeriodicBox box;
+  box.min = Eigen::Vector3d(0, 0, 0);
+  box.max = Eigen::Vector3d(10e-3, 8e-3, 12e-3);
+  box.periodic[0] = true;
+  box.periodic[1] = true;
+  Rng rng(1);
+  const int n = 600;
+  std::vector<Eigen::Vector3d> positions(n);
+  std::vector<double> radii(n);
+  std::vector<uint8_t> pairable(n, 1);
+  for (int i = 0; i < n; ++i) {
+    positions[i] = Eigen::Vector3d(rng.Uniform(0, 10e-3), rng.Uniform(0, 8e-3),
+                                   rng.Uniform(0, 12e-3));
+    radii[i] = rng.Uniform(0.4e-3, 0.6e-3);
+  }
+  const double skin = 0.1e-3;
+  VerletList list;
+  list.Build(positions, radii, pairable, box, skin);
+
+  std::set<std::pair<int, int>> found;
+  for (int i = 0; i < n; ++i) {
+    for (int64_t p = list.row_begin(i); p < list.row_begin(i + 1); ++p) {
+      const int j = list.second(p);
+      const Eigen::Vector3d separation = positions[i] - positions[j] - list.shift(p);
+      EXPECT_LT(separation.norm(), radii[i] + radii[j] + skin);
+      EXPECT_TRUE(found.emplace(i, j).second) << "pair listed twice";
+    }
+  }
+  std::set<std::pair<int, int>> expected;
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      const Eigen::Vector3d shift = box.MinimumImageShift(positions[i], positions[j]);
+      if ((positions[i] - positions[j] - shift).norm() < radii[i] + radii[j] + skin) {
+        expected.emplace(i, j);
+      }
+    }
+  }
+  EXPECT_EQ(found, expected);
+  EXPECT_GT(expected.size(), 100u);  // the fixture really has periodic and bulk pairs
+
+  // Transposed index: every pair appears once under its second member, in increasing order.
+  int64_t seen = 0;
+  for (int j = 0; j < n; ++j) {
+    int64_t previous = -1;
+    for (int64_t k = list.transposed_begin(j); k < list.transposed_begin(j + 1); ++k) {
+      const int64_t pair = list.transposed_pair(k);
+      EXPECT_EQ(list.second(pair), j);
+      EXPECT_GT(pair, previous);
+      previous = pair;
+      ++seen;
+    }
+  }
+  EXPECT_EQ(seen, list.pair_count());
+}
+
+TEST(VerletListTest, RebuildTriggersAfterHalfSkin) {
+  PeriodicBox box;
+  box.max = Eigen::Vector3d(1, 1, 1);
+  std::vector<Eigen::Vector3d> positions = {Eigen::Vector3d(0.5, 0.5, 0.5)};
+  VerletList list;
+  list.Build(positions, {0.01}, {1}, box, 0.02);
+  positions[0].x() += 0.0099;
+  EXPECT_FALSE(list.NeedsRebuild(positions));
+  positions[0].x() += 0.0002;
+  EXPECT_TRUE(list.NeedsRebuild(positions));
+}
+
+}  // namespace
+}  // namespace granular

@@ -1,0 +1,144 @@
+#include "granular/sim/checkpoint.h"
+
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+
+#include "absl/strings/str_cat.h"
+
+namespace granular {
+namespace {
+
+constexpr char kMagic[8] = {'G', 'R', 'N', 'C', 'K', 'P', 'T', '1'};
+
+}  // namespace
+
+void PutSystemState(const SystemState& state, ByteWriter& out) {
+  out.Put(state.step);
+  out.Put(state.time);
+  const Particles& p = state.particles;
+  out.PutVector(p.id);
+  out.PutVector(p.position);
+  out.PutVector(p.velocity);
+  out.PutVector(p.angular_velocity);
+  out.PutVector(p.force);
+  out.PutVector(p.torque);
+  out.PutVector(p.radius);
+  out.PutVector(p.mass);
+  out.PutVector(p.inverse_mass);
+  out.PutVector(p.inverse_inertia);
+  out.PutVector(p.material);
+  out.PutVector(p.motion_group);
+  out.PutVector(p.reference_position);
+  out.PutVector(state.wall_active);
+  out.PutVector(state.pair_histories);
+  out.PutVector(state.wall_histories);
+}
+
+bool GetSystemState(ByteReader& in, SystemState& state) {
+  Particles& p = state.particles;
+  return in.Get(state.step) && in.Get(state.time) && in.GetVector(p.id) &&
+         in.GetVector(p.position) && in.GetVector(p.velocity) &&
+         in.GetVector(p.angular_velocity) && in.GetVector(p.force) && in.GetVector(p.torque) &&
+         in.GetVector(p.radius) && in.GetVector(p.mass) && in.GetVector(p.inverse_mass) &&
+         in.GetVector(p.inverse_inertia) && in.GetVector(p.material) &&
+         in.GetVector(p.motion_group) && in.GetVector(p.reference_position) &&
+         in.GetVector(state.wall_active) && in.GetVector(state.pair_histories) &&
+         in.GetVector(state.wall_histories);
+}
+
+void PutSnapshot(const Snapshot& s, ByteWriter& out) {
+  out.Put(s.dimension);
+  out.Put(s.step);
+  out.Put(s.time);
+  out.Put(s.domain_min);
+  out.Put(s.domain_max);
+  for (bool flag : s.periodic) out.Put<uint8_t>(flag ? 1 : 0);
+  const ParticleFrame& p = s.particles;
+  out.PutVector(p.ids);
+  out.PutVector(p.positions);
+  out.PutVector(p.orientations);
+  out.PutVector(p.velocities);
+  out.PutVector(p.angular_velocities);
+  out.PutVector(p.radii);
+  out.PutVector(p.masses);
+  out.PutVector(p.shape_ids);
+  out.PutVector(p.material_ids);
+  out.PutVector(p.is_fixed);
+  const ContactFrame& c = s.contacts;
+  out.PutVector(c.first_ids);
+  out.PutVector(c.second_ids);
+  out.PutVector(c.wall_indices);
+  out.PutVector(c.points);
+  out.PutVector(c.normals);
+  out.PutVector(c.normal_forces);
+  out.PutVector(c.tangential_forces);
+  out.PutVector(c.branch_vectors);
+}
+
+bool GetSnapshot(ByteReader& in, Snapshot& s) {
+  bool ok = in.Get(s.dimension) && in.Get(s.step) && in.Get(s.time) && in.Get(s.domain_min) &&
+            in.Get(s.domain_max);
+  for (bool& flag : s.periodic) {
+    uint8_t value = 0;
+    ok = ok && in.Get(value);
+    flag = value != 0;
+  }
+  ParticleFrame& p = s.particles;
+  ContactFrame& c = s.contacts;
+  return ok && in.GetVector(p.ids) && in.GetVector(p.positions) &&
+         in.GetVector(p.orientations) && in.GetVector(p.velocities) &&
+         in.GetVector(p.angular_velocities) && in.GetVector(p.radii) && in.GetVector(p.masses) &&
+         in.GetVector(p.shape_ids) && in.GetVector(p.material_ids) && in.GetVector(p.is_fixed) &&
+         in.GetVector(c.first_ids) && in.GetVector(c.second_ids) &&
+         in.GetVector(c.wall_indices) && in.GetVector(c.points) && in.GetVector(c.normals) &&
+         in.GetVector(c.normal_forces) && in.GetVector(c.tangential_forces) &&
+         in.GetVector(c.branch_vectors);
+}
+
+absl::Status WriteCheckpointFile(const std::string& path, const std::string& config_fingerprint,
+                                 const std::vector<char>& payload) {
+  const std::string temporary = path + ".tmp";
+  {
+    std::ofstream file(temporary, std::ios::binary | std::ios::trunc);
+    if (!file) return absl::UnavailableError(absl::StrCat("cannot write checkpoint '", temporary, "'"));
+    ByteWriter header;
+    header.PutString(config_fingerprint);
+    file.write(kMagic, sizeof(kMagic));
+    file.write(header.bytes().data(), header.bytes().size());
+    file.write(payload.data(), payload.size());
+    if (!file.flush()) {
+      std::remove(temporary.c_str());
+      return absl::UnavailableError(absl::StrCat("writing checkpoint '", temporary, "' failed"));
+    }
+  }
+  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
+    std::remove(temporary.c_str());
+    return absl::UnavailableError(absl::StrCat("cannot rename checkpoint to '", path, "'"));
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<std::vector<char>> ReadCheckpointFile(const std::string& path,
+                                                     const std::string& config_fingerprint) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) return absl::NotFoundError(absl::StrCat("no checkpoint at '", path, "'"));
+  std::vector<char> bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  if (bytes.size() < sizeof(kMagic) || !std::equal(kMagic, kMagic + sizeof(kMagic), bytes.begin())) {
+    return absl::DataLossError(absl::StrCat("'", path, "' is not a granular checkpoint"));
+  }
+  std::vector<char> rest(bytes.begin() + sizeof(kMagic), bytes.end());
+  ByteReader reader(rest);
+  std::string fingerprint;
+  if (!reader.GetString(fingerprint)) {
+    return absl::DataLossError(absl::StrCat("checkpoint '", path, "' is truncated"));
+  }
+  if (fingerprint != config_fingerprint) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "checkpoint '", path, "' was written for a different config; refusing to restart"));
+  }
+  const size_t header_size = sizeof(uint64_t) + fingerprint.size();
+  return std::vector<char>(rest.begin() + header_size, rest.end());
+}
+
+}  // namespace granular

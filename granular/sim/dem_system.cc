@@ -1,0 +1,553 @@
+#include "granular/sim/dem_system.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "absl/strings/str_cat.h"
+#include "granular/common/check.h"
+#include "granular/contact/rolling_resistance.h"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace granular {
+namespace {
+
+struct ContactResponse {
+  Eigen::Vector3d force;          // on body 1
+  Eigen::Vector3d rolling_torque; // on body 1
+};
+
+// One contact law evaluation shared by pair and wall contacts.
+ContactResponse EvaluateContact(const PairParameters& params, bool with_rolling,
+                                const Eigen::Vector3d& normal, double overlap,
+                                const Eigen::Vector3d& relative_velocity,
+                                const Eigen::Vector3d& relative_angular_velocity,
+                                double effective_mass, double effective_radius, double dt,
+                                ContactHistory& history) {
+  const ContactGeometry geometry{normal, overlap, relative_velocity, effective_mass};
+  const ContactForce force = HookeContactForce(params, geometry, dt, history);
+  ContactResponse response;
+  response.force = force.normal_force + force.tangential_force;
+  response.rolling_torque =
+      with_rolling ? RollingResistanceTorque(params, normal, relative_angular_velocity,
+                                             effective_radius, force.normal_force.norm(), dt,
+                                             history)
+                   : Eigen::Vector3d::Zero();
+  return response;
+}
+
+}  // namespace
+
+DemSystem::DemSystem(const SystemSettings& settings, Particles particles,
+                     std::vector<WallEntry> walls, PairTable pairs)
+    : settings_(settings),
+      particles_(std::move(particles)),
+      walls_(std::move(walls)),
+      pairs_(std::move(pairs)) {
+#ifdef _OPENMP
+  if (settings_.threads > 0) omp_set_num_threads(settings_.threads);
+#endif
+  wall_history_.assign(static_cast<size_t>(particles_.size()) * walls_.size(), ContactHistory{});
+  wall_force_.assign(wall_history_.size(), Eigen::Vector3d::Zero());
+}
+
+void DemSystem::Initialize() {
+  UpdateWalls();
+  ApplyPrescribedMotion();
+  Rebuild(nullptr);
+  ComputeForces();
+}
+
+SystemState DemSystem::Save() const {
+  SystemState state;
+  state.step = step_;
+  state.time = time_;
+  state.particles = particles_;
+  for (const WallEntry& wall : walls_) state.wall_active.push_back(wall.active ? 1 : 0);
+  const auto histories = CollectPairHistories();
+  state.pair_histories.assign(histories.begin(), histories.end());
+  // Hash-map order is not part of the contract; sort so checkpoint bytes are reproducible.
+  std::sort(state.pair_histories.begin(), state.pair_histories.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  state.wall_histories = wall_history_;
+  return state;
+}
+
+void DemSystem::Restore(const SystemState& state) {
+  step_ = state.step;
+  time_ = state.time;
+  particles_ = state.particles;
+  for (size_t w = 0; w < walls_.size(); ++w) walls_[w].active = state.wall_active[w] != 0;
+  wall_history_ = state.wall_histories;
+  wall_force_.assign(wall_history_.size(), Eigen::Vector3d::Zero());
+  for (WallEntry& wall : walls_) wall.geometry.UpdatePose(time_);
+  absl::flat_hash_map<std::pair<int64_t, int64_t>, ContactHistory> histories(
+      state.pair_histories.begin(), state.pair_histories.end());
+  // Forces were saved with the particles: the rebuild must not re-evaluate contacts (that would
+  // advance the springs a second time).
+  Rebuild(&histories);
+}
+
+absl::flat_hash_map<std::pair<int64_t, int64_t>, ContactHistory>
+DemSystem::CollectPairHistories() const {
+  absl::flat_hash_map<std::pair<int64_t, int64_t>, ContactHistory> histories;
+  // Before the first build (Initialize) the list has no rows to read.
+  if (pair_touching_.empty()) return histories;
+  for (int32_t i = 0; i < particles_.size(); ++i) {
+    for (int64_t p = list_.row_begin(i); p < list_.row_begin(i + 1); ++p) {
+      if (!pair_touching_[p]) continue;
+      const int64_t id_i = particles_.id[i];
+      const int64_t id_j = particles_.id[list_.second(p)];
+      ContactHistory history = pair_history_[p];
+      if (id_i > id_j) {
+        history.tangential_displacement = -history.tangential_displacement;
+        history.rolling_torque = -history.rolling_torque;
+      }
+      histories[{std::min(id_i, id_j), std::max(id_i, id_j)}] = history;
+    }
+  }
+  return histories;
+}
+
+void DemSystem::Rebuild(
+    const absl::flat_hash_map<std::pair<int64_t, int64_t>, ContactHistory>* saved_histories) {
+  absl::flat_hash_map<std::pair<int64_t, int64_t>, ContactHistory> histories =
+      saved_histories != nullptr ? *saved_histories : CollectPairHistories();
+
+  for (int32_t i = 0; i < particles_.size(); ++i) {
+    particles_.position[i] = settings_.box.Wrap(particles_.position[i]);
+  }
+  double max_radius = 0.0;
+  for (double r : particles_.radius) max_radius = std::max(max_radius, r);
+  const std::vector<int32_t> order =
+      VerletList::SpatialOrder(particles_.position, particles_.id, settings_.box,
+                               2.0 * max_radius + settings_.neighbor_skin);
+  particles_.Permute(order);
+  const size_t wall_count = walls_.size();
+  if (wall_count > 0) {
+    std::vector<ContactHistory> permuted(wall_history_.size());
+    for (size_t k = 0; k < order.size(); ++k) {
+      for (size_t w = 0; w < wall_count; ++w) {
+        permuted[k * wall_count + w] = wall_history_[order[k] * wall_count + w];
+      }
+    }
+    wall_history_.swap(permuted);
+  }
+
+  pairable_.resize(particles_.size());
+  for (int32_t i = 0; i < particles_.size(); ++i) pairable_[i] = particles_.is_free(i) ? 1 : 0;
+  list_.Build(particles_.position, particles_.radius, pairable_, settings_.box,
+              settings_.neighbor_skin);
+  ++rebuild_count_;
+
+  const int64_t pair_count = list_.pair_count();
+  pair_history_.assign(pair_count, ContactHistory{});
+  pair_force_.assign(pair_count, Eigen::Vector3d::Zero());
+  pair_torque_first_.assign(pair_count, Eigen::Vector3d::Zero());
+  pair_torque_second_.assign(pair_count, Eigen::Vector3d::Zero());
+  pair_touching_.assign(pair_count, 0);
+  for (int32_t i = 0; i < particles_.size(); ++i) {
+    for (int64_t p = list_.row_begin(i); p < list_.row_begin(i + 1); ++p) {
+      const int64_t id_i = particles_.id[i];
+      const int64_t id_j = particles_.id[list_.second(p)];
+      const auto it = histories.find({std::min(id_i, id_j), std::max(id_i, id_j)});
+      if (it == histories.end()) continue;
+      ContactHistory history = it->second;
+      if (id_i > id_j) {
+        history.tangential_displacement = -history.tangential_displacement;
+        history.rolling_torque = -history.rolling_torque;
+      }
+      pair_history_[p] = history;
+      pair_touching_[p] = 1;
+    }
+  }
+  // Forces from before the rebuild are still the forces of this configuration; re-slot them.
+  // (ComputeForces overwrites them in a normal step; Restore relies on the saved ones.)
+}
+
+void DemSystem::UpdateWalls() {
+  for (WallEntry& wall : walls_) {
+    wall.geometry.UpdatePose(time_);
+    if (wall.active && wall.remove_at_time > 0.0 && time_ >= wall.remove_at_time) {
+      wall.active = false;
+    }
+  }
+}
+
+void DemSystem::ApplyPrescribedMotion() {
+  for (int32_t i = 0; i < particles_.size(); ++i) {
+    const int32_t group = particles_.motion_group[i];
+    if (group < 0) continue;  // free, or static fixed
+    const Wall& wall = walls_[group].geometry;
+    if (!wall.has_rotation()) continue;
+    const PrescribedRotationMotion& motion = wall.rotation();
+    particles_.position[i] =
+        motion.center + motion.RotationAt(time_) * (particles_.reference_position[i] -
+                                                    motion.center);
+    particles_.velocity[i] = wall.VelocityAt(particles_.position[i], time_);
+    particles_.angular_velocity[i] = wall.AngularVelocity(time_);
+  }
+}
+
+void DemSystem::ComputeForces() {
+  const double dt = settings_.time_step;
+  const int32_t n = particles_.size();
+  const Particles& p = particles_;
+
+  double worst_ratio = 0.0;
+  int64_t worst_pair = -1;
+#pragma omp parallel
+  {
+    double thread_worst_ratio = 0.0;
+    int64_t thread_worst_pair = -1;
+#pragma omp for schedule(static)
+    for (int32_t i = 0; i < n; ++i) {
+      for (int64_t pair = list_.row_begin(i); pair < list_.row_begin(i + 1); ++pair) {
+        const int32_t j = list_.second(pair);
+        const Eigen::Vector3d separation = p.position[i] - p.position[j] - list_.shift(pair);
+        const double contact_distance = p.radius[i] + p.radius[j];
+        const double distance_sq = separation.squaredNorm();
+        if (distance_sq >= contact_distance * contact_distance) {
+          if (pair_touching_[pair]) {
+            pair_history_[pair] = ContactHistory{};
+            pair_touching_[pair] = 0;
+          }
+          pair_force_[pair].setZero();
+          pair_torque_first_[pair].setZero();
+          pair_torque_second_[pair].setZero();
+          continue;
+        }
+        pair_touching_[pair] = 1;
+        const double distance = std::sqrt(distance_sq);
+        const Eigen::Vector3d normal = separation / distance;
+        const double overlap = contact_distance - distance;
+        const double lever_i = p.radius[i] - 0.5 * overlap;
+        const double lever_j = p.radius[j] - 0.5 * overlap;
+        const Eigen::Vector3d relative_velocity =
+            p.velocity[i] - p.velocity[j] -
+            (lever_i * p.angular_velocity[i] + lever_j * p.angular_velocity[j]).cross(normal);
+        const double effective_mass = 1.0 / (p.inverse_mass[i] + p.inverse_mass[j]);
+        const double effective_radius = p.radius[i] * p.radius[j] / contact_distance;
+        const PairParameters& params = pairs_.Get(p.material[i], p.material[j]);
+        const ContactResponse response = EvaluateContact(
+            params, true, normal, overlap, relative_velocity,
+            p.angular_velocity[i] - p.angular_velocity[j], effective_mass, effective_radius, dt,
+            pair_history_[pair]);
+        pair_force_[pair] = response.force;
+        // Torque about each centre from the force at the contact point, plus rolling.
+        const Eigen::Vector3d normal_cross_force = normal.cross(response.force);
+        pair_torque_first_[pair] = -lever_i * normal_cross_force + response.rolling_torque;
+        pair_torque_second_[pair] = -lever_j * normal_cross_force - response.rolling_torque;
+        const double ratio = overlap / std::min(p.radius[i], p.radius[j]);
+        if (ratio > thread_worst_ratio) {
+          thread_worst_ratio = ratio;
+          thread_worst_pair = pair;
+        }
+      }
+    }
+#pragma omp critical
+    {
+      // max with the lowest pair index on ties: independent of how threads split the work.
+      if (thread_worst_ratio > worst_ratio ||
+          (thread_worst_ratio == worst_ratio && thread_worst_pair >= 0 &&
+           (worst_pair < 0 || thread_worst_pair < worst_pair))) {
+        worst_ratio = thread_worst_ratio;
+        worst_pair = thread_worst_pair;
+      }
+    }
+  }
+
+  const int wall_count = static_cast<int>(walls_.size());
+  const bool planar = settings_.dimension == 2;
+#pragma omp parallel for schedule(static)
+  for (int32_t i = 0; i < n; ++i) {
+    if (!particles_.is_free(i)) continue;
+    Eigen::Vector3d force = p.mass[i] * settings_.gravity;
+    Eigen::Vector3d torque = Eigen::Vector3d::Zero();
+    for (int64_t pair = list_.row_begin(i); pair < list_.row_begin(i + 1); ++pair) {
+      force += pair_force_[pair];
+      torque += pair_torque_first_[pair];
+    }
+    for (int64_t k = list_.transposed_begin(i); k < list_.transposed_begin(i + 1); ++k) {
+      const int64_t pair = list_.transposed_pair(k);
+      force -= pair_force_[pair];
+      torque += pair_torque_second_[pair];
+    }
+    for (int w = 0; w < wall_count; ++w) {
+      const size_t slot = static_cast<size_t>(i) * wall_count + w;
+      const WallEntry& wall = walls_[w];
+      const WallProximity proximity =
+          wall.active ? wall.geometry.Proximity(p.position[i]) : WallProximity{1e300, {}, {}};
+      const double overlap = p.radius[i] - proximity.distance;
+      if (!wall.active || overlap <= 0.0 || proximity.distance <= 0.0) {
+        // A centre behind the wall has no well-defined contact; the guard reports it.
+        wall_history_[slot] = ContactHistory{};
+        wall_force_[slot].setZero();
+        continue;
+      }
+      const Eigen::Vector3d& normal = proximity.normal;
+      const double lever = p.radius[i] - overlap;  // centre to the wall surface
+      const Eigen::Vector3d contact_point = p.position[i] - lever * normal;
+      const Eigen::Vector3d relative_velocity =
+          p.velocity[i] - lever * p.angular_velocity[i].cross(normal) -
+          wall.geometry.VelocityAt(contact_point, time_);
+      const PairParameters& params = pairs_.Get(p.material[i], wall.material);
+      const ContactResponse response = EvaluateContact(
+          params, wall.rolling_friction, normal, overlap, relative_velocity,
+          p.angular_velocity[i] - wall.geometry.AngularVelocity(time_), p.mass[i], p.radius[i],
+          dt, wall_history_[slot]);
+      wall_force_[slot] = response.force;
+      force += response.force;
+      torque += -lever * normal.cross(response.force) + response.rolling_torque;
+    }
+    if (planar) {
+      force.z() = 0.0;
+      torque.x() = 0.0;
+      torque.y() = 0.0;
+    }
+    particles_.force[i] = force;
+    particles_.torque[i] = torque;
+  }
+  worst_overlap_ratio_ = worst_ratio;
+  worst_overlap_pair_ = worst_pair;
+}
+
+void DemSystem::Kick(double half_dt) {
+  const int32_t n = particles_.size();
+#pragma omp parallel for schedule(static)
+  for (int32_t i = 0; i < n; ++i) {
+    if (!particles_.is_free(i)) continue;
+    particles_.velocity[i] += half_dt * particles_.inverse_mass[i] * particles_.force[i];
+    particles_.angular_velocity[i] +=
+        half_dt * particles_.inverse_inertia[i] * particles_.torque[i];
+  }
+}
+
+void DemSystem::Drift() {
+  const int32_t n = particles_.size();
+  const double dt = settings_.time_step;
+#pragma omp parallel for schedule(static)
+  for (int32_t i = 0; i < n; ++i) {
+    if (!particles_.is_free(i)) continue;
+    particles_.position[i] += dt * particles_.velocity[i];
+  }
+}
+
+void DemSystem::DampedUpdate() {
+  // Thesis eq. 2.13-2.14: v^{n+1/2} = [(1 - xi dt/2) v^{n-1/2} + dt f/m] / (1 + xi dt/2).
+  const double dt = settings_.time_step;
+  const double half_damping = 0.5 * settings_.global_damping * dt;
+  const double keep = (1.0 - half_damping) / (1.0 + half_damping);
+  const double gain = dt / (1.0 + half_damping);
+  const int32_t n = particles_.size();
+#pragma omp parallel for schedule(static)
+  for (int32_t i = 0; i < n; ++i) {
+    if (!particles_.is_free(i)) continue;
+    particles_.velocity[i] =
+        keep * particles_.velocity[i] + gain * particles_.inverse_mass[i] * particles_.force[i];
+    particles_.angular_velocity[i] = keep * particles_.angular_velocity[i] +
+                                     gain * particles_.inverse_inertia[i] * particles_.torque[i];
+  }
+}
+
+absl::Status DemSystem::Step(bool force_rebuild) {
+  const double dt = settings_.time_step;
+  if (settings_.scheme == IntegratorScheme::kVelocityVerlet) {
+    Kick(0.5 * dt);
+    Drift();
+  } else {
+    DampedUpdate();
+    Drift();  // eq. 2.15-2.16
+  }
+  ++step_;
+  time_ = static_cast<double>(step_) * dt;
+  UpdateWalls();
+  ApplyPrescribedMotion();
+  if (force_rebuild || list_.NeedsRebuild(particles_.position)) Rebuild(nullptr);
+  ComputeForces();
+  if (settings_.scheme == IntegratorScheme::kVelocityVerlet) Kick(0.5 * dt);
+  return CheckGuards();
+}
+
+absl::Status DemSystem::CheckGuards() const {
+  const Particles& p = particles_;
+  const Eigen::Vector3d low = settings_.box.min;
+  const Eigen::Vector3d high = settings_.box.max;
+  const double margin = settings_.max_distance_outside_domain > 0.0
+                            ? settings_.max_distance_outside_domain
+                            : (high - low).norm();
+  for (int32_t i = 0; i < p.size(); ++i) {
+    if (!p.is_free(i)) continue;
+    if (!p.position[i].allFinite() || !p.velocity[i].allFinite() ||
+        !p.angular_velocity[i].allFinite()) {
+      return absl::InternalError(absl::StrCat("step ", step_, ": particle id ", p.id[i],
+                                              " has a non-finite position, velocity or angular "
+                                              "velocity"));
+    }
+    for (int axis = 0; axis < 3; ++axis) {
+      if (settings_.box.periodic[axis]) continue;
+      if (p.position[i][axis] < low[axis] - margin || p.position[i][axis] > high[axis] + margin) {
+        return absl::InternalError(absl::StrCat(
+            "step ", step_, ": particle id ", p.id[i], " left the domain: position[", axis,
+            "] = ", p.position[i][axis], " m, domain [", low[axis], ", ", high[axis],
+            "] m plus margin ", margin, " m"));
+      }
+    }
+  }
+  if (worst_overlap_ratio_ > settings_.max_overlap_fraction) {
+    const int32_t first = list_.first_of(worst_overlap_pair_);
+    const int32_t second = list_.second(worst_overlap_pair_);
+    return absl::InternalError(absl::StrCat(
+        "step ", step_, ": overlap between particle ids ", p.id[first], " and ", p.id[second],
+        " is ", worst_overlap_ratio_, " of the smaller radius, above the limit ",
+        settings_.max_overlap_fraction, " (time step too large or stiffness too low?)"));
+  }
+  return absl::OkStatus();
+}
+
+int32_t DemSystem::free_particle_count() const {
+  int32_t count = 0;
+  for (int32_t i = 0; i < particles_.size(); ++i) count += particles_.is_free(i) ? 1 : 0;
+  return count;
+}
+
+double DemSystem::KineticEnergy() const {
+  double energy = 0.0;
+  for (int32_t i = 0; i < particles_.size(); ++i) {
+    if (!particles_.is_free(i)) continue;
+    energy += 0.5 * particles_.mass[i] * particles_.velocity[i].squaredNorm() +
+              0.5 * particles_.angular_velocity[i].squaredNorm() / particles_.inverse_inertia[i];
+  }
+  return energy;
+}
+
+double DemSystem::PotentialEnergy() const {
+  double energy = 0.0;
+  for (int32_t i = 0; i < particles_.size(); ++i) {
+    if (!particles_.is_free(i)) continue;
+    energy -= particles_.mass[i] * settings_.gravity.dot(particles_.position[i]);
+  }
+  return energy;
+}
+
+double DemSystem::ElasticEnergy() const {
+  double energy = 0.0;
+  const Particles& p = particles_;
+  for (int32_t i = 0; i < p.size(); ++i) {
+    for (int64_t pair = list_.row_begin(i); pair < list_.row_begin(i + 1); ++pair) {
+      const int32_t j = list_.second(pair);
+      const double overlap =
+          p.radius[i] + p.radius[j] -
+          (p.position[i] - p.position[j] - list_.shift(pair)).norm();
+      if (overlap <= 0.0) continue;
+      const PairParameters& params = pairs_.Get(p.material[i], p.material[j]);
+      energy += 0.5 * params.normal_stiffness * overlap * overlap;
+      energy += 0.5 * params.tangential_stiffness *
+                pair_history_[pair].tangential_displacement.squaredNorm();
+    }
+  }
+  return energy;
+}
+
+Eigen::Vector3d DemSystem::CenterOfMass() const {
+  Eigen::Vector3d weighted = Eigen::Vector3d::Zero();
+  double total_mass = 0.0;
+  for (int32_t i = 0; i < particles_.size(); ++i) {
+    if (!particles_.is_free(i)) continue;
+    weighted += particles_.mass[i] * particles_.position[i];
+    total_mass += particles_.mass[i];
+  }
+  return total_mass > 0.0 ? Eigen::Vector3d(weighted / total_mass) : Eigen::Vector3d::Zero();
+}
+
+int64_t DemSystem::ContactCount() const {
+  int64_t count = 0;
+  for (uint8_t touching : pair_touching_) count += touching;
+  return count;
+}
+
+double DemSystem::MaxSpeed() const {
+  double speed_sq = 0.0;
+  for (int32_t i = 0; i < particles_.size(); ++i) {
+    if (particles_.is_free(i)) speed_sq = std::max(speed_sq, particles_.velocity[i].squaredNorm());
+  }
+  return std::sqrt(speed_sq);
+}
+
+Eigen::Vector3d DemSystem::WallForce(int w) const {
+  Eigen::Vector3d total = Eigen::Vector3d::Zero();
+  const size_t wall_count = walls_.size();
+  for (int32_t i = 0; i < particles_.size(); ++i) total -= wall_force_[i * wall_count + w];
+  return total;
+}
+
+Snapshot DemSystem::MakeSnapshot(bool with_contacts) const {
+  Snapshot snapshot;
+  snapshot.dimension = settings_.dimension;
+  snapshot.step = step_;
+  snapshot.time = time_;
+  snapshot.domain_min = settings_.box.min;
+  snapshot.domain_max = settings_.box.max;
+  for (int axis = 0; axis < 3; ++axis) snapshot.periodic[axis] = settings_.box.periodic[axis];
+  const Particles& p = particles_;
+  // Frames list particles by id so consecutive frames line up whatever the memory order.
+  std::vector<int32_t> by_id(p.size());
+  for (int32_t i = 0; i < p.size(); ++i) by_id[i] = i;
+  std::sort(by_id.begin(), by_id.end(), [&](int32_t a, int32_t b) { return p.id[a] < p.id[b]; });
+  ParticleFrame& frame = snapshot.particles;
+  for (int32_t i : by_id) {
+    frame.ids.push_back(p.id[i]);
+    frame.positions.push_back(p.position[i]);
+    frame.orientations.push_back(Eigen::Quaterniond::Identity());
+    frame.velocities.push_back(p.velocity[i]);
+    frame.angular_velocities.push_back(p.angular_velocity[i]);
+    frame.radii.push_back(p.radius[i]);
+    frame.masses.push_back(p.mass[i]);
+    frame.shape_ids.push_back(-1);
+    frame.material_ids.push_back(p.material[i]);
+    frame.is_fixed.push_back(p.is_free(i) ? 0 : 1);
+  }
+  if (!with_contacts) return snapshot;
+  ContactFrame& contacts = snapshot.contacts;
+  auto add_contact = [&contacts](int64_t first, int64_t second, int32_t wall,
+                                 const Eigen::Vector3d& point, const Eigen::Vector3d& normal,
+                                 const Eigen::Vector3d& force, const Eigen::Vector3d& branch) {
+    const Eigen::Vector3d normal_force = force.dot(normal) * normal;
+    contacts.first_ids.push_back(first);
+    contacts.second_ids.push_back(second);
+    contacts.wall_indices.push_back(wall);
+    contacts.points.push_back(point);
+    contacts.normals.push_back(normal);
+    contacts.normal_forces.push_back(normal_force);
+    contacts.tangential_forces.push_back(force - normal_force);
+    contacts.branch_vectors.push_back(branch);
+  };
+  for (int32_t i = 0; i < p.size(); ++i) {
+    for (int64_t pair = list_.row_begin(i); pair < list_.row_begin(i + 1); ++pair) {
+      if (!pair_touching_[pair]) continue;
+      const int32_t j = list_.second(pair);
+      const Eigen::Vector3d separation = p.position[i] - p.position[j] - list_.shift(pair);
+      const double distance = separation.norm();
+      const Eigen::Vector3d normal = separation / distance;
+      const double overlap = p.radius[i] + p.radius[j] - distance;
+      add_contact(p.id[i], p.id[j], -1, p.position[i] - (p.radius[i] - 0.5 * overlap) * normal,
+                  normal, pair_force_[pair], -separation);
+    }
+  }
+  const size_t wall_count = walls_.size();
+  for (int32_t i = 0; i < p.size(); ++i) {
+    for (size_t w = 0; w < wall_count; ++w) {
+      const Eigen::Vector3d& force = wall_force_[i * wall_count + w];
+      if (force.isZero(0.0)) continue;
+      const WallProximity proximity = walls_[w].geometry.Proximity(p.position[i]);
+      add_contact(p.id[i], -1, static_cast<int32_t>(w), proximity.wall_point, proximity.normal,
+                  force, proximity.wall_point - p.position[i]);
+    }
+  }
+  return snapshot;
+}
+
+}  // namespace granular

@@ -1,0 +1,334 @@
+#include "granular/sim/study_config.h"
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "absl/strings/str_cat.h"
+#include "google/protobuf/io/tokenizer.h"
+#include "google/protobuf/text_format.h"
+#include "granular/common/status_macros.h"
+
+namespace granular {
+namespace {
+
+class CollectingErrors : public google::protobuf::io::ErrorCollector {
+ public:
+  void AddError(int line, google::protobuf::io::ColumnNumber column,
+                const std::string& message) override {
+    if (!text_.empty()) text_ += "; ";
+    absl::StrAppend(&text_, "line ", line + 1, ":", column + 1, ": ", message);
+  }
+  void AddWarning(int line, google::protobuf::io::ColumnNumber column,
+                  const std::string& message) override {
+    AddError(line, column, message);
+  }
+  const std::string& text() const { return text_; }
+
+ private:
+  std::string text_;
+};
+
+absl::Status Range(bool ok, const std::string& field, const std::string& range, double value,
+                   const std::string& unit = "") {
+  if (ok) return absl::OkStatus();
+  return absl::InvalidArgumentError(absl::StrCat(field, " must be ", range,
+                                                 unit.empty() ? "" : " ", unit, ", got ", value));
+}
+
+absl::Status ValidatePair(const proto::PairCoefficients& pair, const std::string& path) {
+  RETURN_IF_ERROR(Range(pair.sliding_friction() >= 0.0 && std::isfinite(pair.sliding_friction()),
+                        path + ".sliding_friction", ">= 0", pair.sliding_friction()));
+  RETURN_IF_ERROR(Range(pair.rolling_friction() >= 0.0 && std::isfinite(pair.rolling_friction()),
+                        path + ".rolling_friction", ">= 0", pair.rolling_friction()));
+  RETURN_IF_ERROR(Range(pair.restitution() > 0.0 && pair.restitution() <= 1.0,
+                        path + ".restitution", "in (0, 1]", pair.restitution()));
+  return absl::OkStatus();
+}
+
+double Norm(const proto::Vector3& v) { return std::sqrt(v.x() * v.x() + v.y() * v.y() + v.z() * v.z()); }
+
+absl::Status ValidateSizes(const proto::SizeDistribution& sizes, const std::string& path) {
+  RETURN_IF_ERROR(Range(sizes.mean_diameter_m() > 0.0, path + ".mean_diameter_m", "> 0",
+                        sizes.mean_diameter_m(), "m"));
+  RETURN_IF_ERROR(Range(sizes.standard_deviation_m() >= 0.0, path + ".standard_deviation_m",
+                        ">= 0", sizes.standard_deviation_m(), "m"));
+  RETURN_IF_ERROR(Range(sizes.min_diameter_m() > 0.0 &&
+                            sizes.min_diameter_m() <= sizes.mean_diameter_m(),
+                        path + ".min_diameter_m", "in (0, mean_diameter_m]",
+                        sizes.min_diameter_m(), "m"));
+  RETURN_IF_ERROR(Range(sizes.max_diameter_m() >= sizes.mean_diameter_m(),
+                        path + ".max_diameter_m", ">= mean_diameter_m", sizes.max_diameter_m(),
+                        "m"));
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+absl::StatusOr<proto::Study> ParseStudy(const std::string& text, const std::string& source_name) {
+  proto::Study study;
+  google::protobuf::TextFormat::Parser parser;
+  CollectingErrors errors;
+  parser.RecordErrorsTo(&errors);
+  if (!parser.ParseFromString(text, &study)) {
+    return absl::InvalidArgumentError(absl::StrCat(source_name, ": ", errors.text()));
+  }
+  return study;
+}
+
+absl::StatusOr<proto::Study> LoadStudy(const std::string& path) {
+  std::ifstream file(path);
+  if (!file) return absl::NotFoundError(absl::StrCat("cannot open study config '", path, "'"));
+  std::stringstream buffer;
+  buffer << file.rdbuf();
+  return ParseStudy(buffer.str(), path);
+}
+
+absl::Status ValidateStudy(const proto::Study& study) {
+  if (!study.has_seed()) {
+    return absl::InvalidArgumentError(
+        "seed is required (any integer in [0, 2^64)), got: not set");
+  }
+  if (study.name().empty()) return absl::InvalidArgumentError("name must be set, got ''");
+  RETURN_IF_ERROR(Range(study.dimension() == 2 || study.dimension() == 3, "dimension",
+                        "2 or 3", study.dimension()));
+  const proto::Domain& domain = study.domain();
+  for (auto [axis, low, high] : {std::tuple{"x", domain.min_m().x(), domain.max_m().x()},
+                                 std::tuple{"y", domain.min_m().y(), domain.max_m().y()},
+                                 std::tuple{"z", domain.min_m().z(), domain.max_m().z()}}) {
+    RETURN_IF_ERROR(Range(high > low, absl::StrCat("domain.max_m.", axis),
+                          absl::StrCat("> domain.min_m.", axis, " = ", low), high, "m"));
+  }
+
+  if (study.materials_size() == 0) {
+    return absl::InvalidArgumentError("materials must list at least one material, got none");
+  }
+  std::set<std::string> material_names;
+  for (int i = 0; i < study.materials_size(); ++i) {
+    const proto::Material& material = study.materials(i);
+    const std::string path = absl::StrCat("materials[", i, "]");
+    if (material.name().empty() || !material_names.insert(material.name()).second) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(path, ".name must be a unique non-empty name, got '", material.name(), "'"));
+    }
+    RETURN_IF_ERROR(Range(material.density_kg_per_m3() > 0.0, path + ".density_kg_per_m3", "> 0",
+                          material.density_kg_per_m3(), "kg/m^3"));
+    RETURN_IF_ERROR(Range(material.youngs_modulus_pa() >= 0.0, path + ".youngs_modulus_pa",
+                          ">= 0 (0 = not given)", material.youngs_modulus_pa(), "Pa"));
+    RETURN_IF_ERROR(Range(material.poisson_ratio() > -1.0 && material.poisson_ratio() <= 0.5,
+                          path + ".poisson_ratio", "in (-1, 0.5]", material.poisson_ratio()));
+  }
+  auto known_material = [&](const std::string& name, const std::string& path) -> absl::Status {
+    if (material_names.count(name)) return absl::OkStatus();
+    return absl::InvalidArgumentError(
+        absl::StrCat(path, " names unknown material '", name, "'"));
+  };
+
+  const proto::ContactLaw& contact = study.contact();
+  switch (contact.law_case()) {
+    case proto::ContactLaw::kHooke: {
+      const proto::HookeContact& hooke = contact.hooke();
+      if (hooke.normal_stiffness_case() == proto::HookeContact::kNormalStiffnessNPerM) {
+        RETURN_IF_ERROR(Range(hooke.normal_stiffness_n_per_m() > 0.0,
+                              "contact.hooke.normal_stiffness_n_per_m", "> 0",
+                              hooke.normal_stiffness_n_per_m(), "N/m"));
+      } else if (hooke.normal_stiffness_case() ==
+                 proto::HookeContact::kNormalStiffnessInMeanWeightPerDiameter) {
+        RETURN_IF_ERROR(Range(hooke.normal_stiffness_in_mean_weight_per_diameter() > 0.0,
+                              "contact.hooke.normal_stiffness_in_mean_weight_per_diameter", "> 0",
+                              hooke.normal_stiffness_in_mean_weight_per_diameter()));
+      } else {
+        return absl::InvalidArgumentError(
+            "contact.hooke needs normal_stiffness_n_per_m or "
+            "normal_stiffness_in_mean_weight_per_diameter, got neither");
+      }
+      RETURN_IF_ERROR(Range(hooke.tangential_to_normal_stiffness_ratio() >= 0.0,
+                            "contact.hooke.tangential_to_normal_stiffness_ratio", ">= 0",
+                            hooke.tangential_to_normal_stiffness_ratio()));
+      if (hooke.normal_damping_case() == proto::HookeContact::kAbsoluteNormalDampingKgPerS) {
+        RETURN_IF_ERROR(Range(hooke.absolute_normal_damping_kg_per_s() >= 0.0,
+                              "contact.hooke.absolute_normal_damping_kg_per_s", ">= 0",
+                              hooke.absolute_normal_damping_kg_per_s(), "kg/s"));
+      }
+      RETURN_IF_ERROR(Range(hooke.tangential_damping_kg_per_s() >= 0.0,
+                            "contact.hooke.tangential_damping_kg_per_s", ">= 0",
+                            hooke.tangential_damping_kg_per_s(), "kg/s"));
+      break;
+    }
+    case proto::ContactLaw::kCylinder2D: {
+      const proto::CylinderContact2D& law = contact.cylinder_2d();
+      RETURN_IF_ERROR(Range(law.cylinder_length_m() > 0.0, "contact.cylinder_2d.cylinder_length_m",
+                            "> 0", law.cylinder_length_m(), "m"));
+      RETURN_IF_ERROR(Range(law.tangential_to_normal_stiffness_ratio() >= 0.0,
+                            "contact.cylinder_2d.tangential_to_normal_stiffness_ratio", ">= 0",
+                            law.tangential_to_normal_stiffness_ratio()));
+      for (int i = 0; i < study.materials_size(); ++i) {
+        RETURN_IF_ERROR(Range(study.materials(i).youngs_modulus_pa() > 0.0,
+                              absl::StrCat("materials[", i, "].youngs_modulus_pa"),
+                              "> 0 for contact.cylinder_2d", study.materials(i).youngs_modulus_pa(),
+                              "Pa"));
+      }
+      if (study.dimension() != 2) {
+        return absl::InvalidArgumentError(absl::StrCat(
+            "contact.cylinder_2d needs dimension 2, got dimension ", study.dimension()));
+      }
+      break;
+    }
+    case proto::ContactLaw::LAW_NOT_SET:
+      return absl::InvalidArgumentError("contact must set hooke or cylinder_2d, got neither");
+  }
+  RETURN_IF_ERROR(Range(contact.rolling().rolling_damping_ratio() >= 0.0,
+                        "contact.rolling.rolling_damping_ratio", ">= 0",
+                        contact.rolling().rolling_damping_ratio()));
+  RETURN_IF_ERROR(ValidatePair(contact.default_pair(), "contact.default_pair"));
+  for (int i = 0; i < contact.pairs_size(); ++i) {
+    const std::string path = absl::StrCat("contact.pairs[", i, "]");
+    RETURN_IF_ERROR(known_material(contact.pairs(i).first(), path + ".first"));
+    RETURN_IF_ERROR(known_material(contact.pairs(i).second(), path + ".second"));
+    RETURN_IF_ERROR(ValidatePair(contact.pairs(i).coefficients(), path + ".coefficients"));
+  }
+
+  std::set<std::string> wall_names;
+  for (int i = 0; i < study.walls_size(); ++i) {
+    const proto::Wall& wall = study.walls(i);
+    const std::string path = absl::StrCat("walls[", i, "]");
+    if (wall.name().empty() || !wall_names.insert(wall.name()).second) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(path, ".name must be a unique non-empty name, got '", wall.name(), "'"));
+    }
+    RETURN_IF_ERROR(known_material(wall.material(), path + ".material"));
+    switch (wall.geometry_case()) {
+      case proto::Wall::kPlane:
+        RETURN_IF_ERROR(Range(Norm(wall.plane().normal()) > 0.0, path + ".plane.normal",
+                              "a non-zero vector, |n| > 0", Norm(wall.plane().normal())));
+        break;
+      case proto::Wall::kPlate:
+        RETURN_IF_ERROR(Range(Norm(wall.plate().normal()) > 0.0, path + ".plate.normal",
+                              "a non-zero vector, |n| > 0", Norm(wall.plate().normal())));
+        RETURN_IF_ERROR(Range(wall.plate().half_length_m() > 0.0, path + ".plate.half_length_m",
+                              "> 0", wall.plate().half_length_m(), "m"));
+        RETURN_IF_ERROR(Range(wall.plate().half_width_m() > 0.0, path + ".plate.half_width_m",
+                              "> 0", wall.plate().half_width_m(), "m"));
+        break;
+      case proto::Wall::kCylinder:
+        RETURN_IF_ERROR(Range(wall.cylinder().radius_m() > 0.0, path + ".cylinder.radius_m", "> 0",
+                              wall.cylinder().radius_m(), "m"));
+        RETURN_IF_ERROR(Range(Norm(wall.cylinder().axis()) > 0.0, path + ".cylinder.axis",
+                              "a non-zero vector, |a| > 0", Norm(wall.cylinder().axis())));
+        break;
+      case proto::Wall::GEOMETRY_NOT_SET:
+        return absl::InvalidArgumentError(
+            absl::StrCat(path, " must set plane, plate or cylinder, got none"));
+    }
+    if (wall.has_rotation()) {
+      RETURN_IF_ERROR(Range(Norm(wall.rotation().axis()) > 0.0, path + ".rotation.axis",
+                            "a non-zero vector, |a| > 0", Norm(wall.rotation().axis())));
+    }
+    RETURN_IF_ERROR(Range(wall.remove_at_time_s() >= 0.0, path + ".remove_at_time_s",
+                          ">= 0 (0 = never)", wall.remove_at_time_s(), "s"));
+  }
+
+  int free_sources = 0;
+  for (int i = 0; i < study.particles_size(); ++i) {
+    const proto::ParticleSource& source = study.particles(i);
+    const std::string path = absl::StrCat("particles[", i, "]");
+    RETURN_IF_ERROR(known_material(source.material(), path + ".material"));
+    if (source.placement_case() != proto::ParticleSource::kDataFile) {
+      RETURN_IF_ERROR(ValidateSizes(source.sizes(), path + ".sizes"));
+    }
+    switch (source.placement_case()) {
+      case proto::ParticleSource::kLattice: {
+        ++free_sources;
+        const proto::LatticeFill& lattice = source.lattice();
+        RETURN_IF_ERROR(Range(lattice.spacing_in_max_diameters() >= 1.0,
+                              path + ".lattice.spacing_in_max_diameters", ">= 1",
+                              lattice.spacing_in_max_diameters()));
+        RETURN_IF_ERROR(Range(lattice.jitter_fraction() >= 0.0 && lattice.jitter_fraction() <= 1.0,
+                              path + ".lattice.jitter_fraction", "in [0, 1]",
+                              lattice.jitter_fraction()));
+        RETURN_IF_ERROR(Range(lattice.max_count() >= 0, path + ".lattice.max_count", ">= 0",
+                              lattice.max_count()));
+        break;
+      }
+      case proto::ParticleSource::kDataFile:
+        ++free_sources;
+        if (source.data_file().path().empty()) {
+          return absl::InvalidArgumentError(path + ".data_file.path must be set, got ''");
+        }
+        break;
+      case proto::ParticleSource::kGluedLayer:
+        if (!wall_names.count(source.glued_layer().wall())) {
+          return absl::InvalidArgumentError(absl::StrCat(
+              path, ".glued_layer.wall names unknown wall '", source.glued_layer().wall(), "'"));
+        }
+        RETURN_IF_ERROR(Range(source.glued_layer().coverage() > 0.0 &&
+                                  source.glued_layer().coverage() <= 0.9,
+                              path + ".glued_layer.coverage", "in (0, 0.9]",
+                              source.glued_layer().coverage()));
+        break;
+      case proto::ParticleSource::PLACEMENT_NOT_SET:
+        return absl::InvalidArgumentError(
+            absl::StrCat(path, " must set lattice, data_file or glued_layer, got none"));
+    }
+    if (!source.shape().empty()) {
+      return absl::UnimplementedError(absl::StrCat(
+          path, ".shape = '", source.shape(),
+          "': level-set particles are not yet coupled to the stepping loop; use spheres"));
+    }
+  }
+  if (free_sources == 0) {
+    return absl::InvalidArgumentError("particles must include a lattice or data_file source");
+  }
+
+  const proto::Integrator& integrator = study.integrator();
+  switch (integrator.time_step_case()) {
+    case proto::Integrator::kTimeStepS:
+      RETURN_IF_ERROR(Range(integrator.time_step_s() > 0.0, "integrator.time_step_s", "> 0",
+                            integrator.time_step_s(), "s"));
+      break;
+    case proto::Integrator::kTimeStepFractionOfCollisionTime:
+      RETURN_IF_ERROR(Range(integrator.time_step_fraction_of_collision_time() > 0.0 &&
+                                integrator.time_step_fraction_of_collision_time() <= 0.2,
+                            "integrator.time_step_fraction_of_collision_time",
+                            "in (0, 0.2] (stability and accuracy bound)",
+                            integrator.time_step_fraction_of_collision_time()));
+      break;
+    case proto::Integrator::TIME_STEP_NOT_SET:
+      return absl::InvalidArgumentError(
+          "integrator needs time_step_s or time_step_fraction_of_collision_time, got neither");
+  }
+  RETURN_IF_ERROR(Range(integrator.global_damping_per_s() >= 0.0, "integrator.global_damping_per_s",
+                        ">= 0", integrator.global_damping_per_s(), "1/s"));
+  RETURN_IF_ERROR(Range(integrator.neighbor_skin_m() >= 0.0, "integrator.neighbor_skin_m", ">= 0",
+                        integrator.neighbor_skin_m(), "m"));
+  RETURN_IF_ERROR(Range(integrator.threads() >= 0 && integrator.threads() <= 256,
+                        "integrator.threads", "in [0, 256]", integrator.threads()));
+
+  if (study.stages_size() == 0) {
+    return absl::InvalidArgumentError("stages must list at least one stage, got none");
+  }
+  for (int i = 0; i < study.stages_size(); ++i) {
+    RETURN_IF_ERROR(Range(study.stages(i).duration_s() > 0.0,
+                          absl::StrCat("stages[", i, "].duration_s"), "> 0",
+                          study.stages(i).duration_s(), "s"));
+    RETURN_IF_ERROR(Range(study.stages(i).stop_below_kinetic_energy_per_particle_j() >= 0.0,
+                          absl::StrCat("stages[", i, "].stop_below_kinetic_energy_per_particle_j"),
+                          ">= 0", study.stages(i).stop_below_kinetic_energy_per_particle_j(), "J"));
+  }
+  if (study.output().path().empty()) {
+    return absl::InvalidArgumentError("output.path must be set, got ''");
+  }
+  RETURN_IF_ERROR(Range(study.output().frame_interval_s() >= 0.0, "output.frame_interval_s",
+                        ">= 0", study.output().frame_interval_s(), "s"));
+  RETURN_IF_ERROR(Range(study.output().checkpoint_interval_steps() >= 0,
+                        "output.checkpoint_interval_steps", ">= 0",
+                        study.output().checkpoint_interval_steps()));
+  RETURN_IF_ERROR(Range(study.guards().max_overlap_fraction_of_radius() >= 0.0 &&
+                            study.guards().max_overlap_fraction_of_radius() <= 1.0,
+                        "guards.max_overlap_fraction_of_radius", "in [0, 1] (0 = default 0.2)",
+                        study.guards().max_overlap_fraction_of_radius()));
+  return absl::OkStatus();
+}
+
+}  // namespace granular

@@ -1,0 +1,102 @@
+#include "studies/appC_calibration/column_collapse_observables.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "granular/common/constants.h"
+
+namespace granular {
+namespace {
+
+constexpr double kLowerFraction = 0.2;  // of the pile height: above the toe
+constexpr double kUpperFraction = 0.8;  // below the crest
+
+// Least-squares slope of y against x.
+double Slope(const std::vector<double>& x, const std::vector<double>& y) {
+  const double n = static_cast<double>(x.size());
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (size_t k = 0; k < x.size(); ++k) {
+    sx += x[k];
+    sy += y[k];
+    sxx += x[k] * x[k];
+    sxy += x[k] * y[k];
+  }
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+}  // namespace
+
+absl::StatusOr<std::map<std::string, double>> ColumnCollapseObservables(const Snapshot& final,
+                                                                        double floor_z,
+                                                                        double mean_diameter) {
+  const ParticleFrame& p = final.particles;
+  std::vector<int> free;
+  for (size_t i = 0; i < p.size(); ++i)
+    if (!p.is_fixed[i]) free.push_back(static_cast<int>(i));
+  if (free.size() < 20) {
+    return absl::FailedPreconditionError(
+        absl::StrCat("column collapse: only ", free.size(), " free particles, need >= 20"));
+  }
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (int i : free) centroid += p.positions[i];
+  centroid /= static_cast<double>(free.size());
+
+  std::map<std::string, double> result;
+  double angle_sum = 0.0;
+  int flanks = 0;
+  double pile_height = 0.0;
+  for (int axis = 0; axis < 2; ++axis) {
+    // Silhouette: top of the highest particle in each bin along `axis`.
+    double low = 1e300, high = -1e300;
+    for (int i : free) {
+      low = std::min(low, p.positions[i][axis] - p.radii[i]);
+      high = std::max(high, p.positions[i][axis] + p.radii[i]);
+    }
+    const int bins = std::max(1, static_cast<int>(std::ceil((high - low) / mean_diameter)));
+    std::vector<double> top(bins, -1e300);
+    for (int i : free) {
+      const int bin = std::min(bins - 1, static_cast<int>((p.positions[i][axis] - low) / mean_diameter));
+      top[bin] = std::max(top[bin], p.positions[i].z() + p.radii[i] - floor_z);
+    }
+    const double height = *std::max_element(top.begin(), top.end());
+    pile_height = std::max(pile_height, height);
+    const int crest = static_cast<int>(std::max_element(top.begin(), top.end()) - top.begin());
+    for (int side = 0; side < 2; ++side) {
+      std::vector<double> xs, zs;
+      for (int bin = 0; bin < bins; ++bin) {
+        if ((side == 0) != (bin < crest)) continue;
+        if (top[bin] < kLowerFraction * height || top[bin] > kUpperFraction * height) continue;
+        xs.push_back(low + (bin + 0.5) * mean_diameter);
+        zs.push_back(top[bin]);
+      }
+      if (xs.size() < 3) {
+        return absl::FailedPreconditionError(absl::StrCat(
+            "column collapse: flank ", side, " along axis ", axis, " has ", xs.size(),
+            " silhouette bins between ", kLowerFraction, " and ", kUpperFraction,
+            " of the pile height; need >= 3 (pile too small?)"));
+      }
+      const double angle = std::atan(std::abs(Slope(xs, zs))) / kDegreesToRadians;
+      result[absl::StrCat("flank_angle_", axis == 0 ? "x" : "y", side == 0 ? "_low" : "_high",
+                          "_deg")] = angle;
+      angle_sum += angle;
+      ++flanks;
+    }
+  }
+  double runout = 0.0;
+  for (int i : free) {
+    const Eigen::Vector3d offset = p.positions[i] - centroid;
+    runout = std::max(runout, std::hypot(offset.x(), offset.y()) + p.radii[i]);
+  }
+  result["angle_of_repose_deg"] = angle_sum / flanks;
+  result["pile_height_m"] = pile_height;
+  result["runout_radius_m"] = runout;
+  result["free_particles"] = static_cast<double>(free.size());
+  double center_height = 0.0;
+  for (int i : free) center_height += p.positions[i].z() - floor_z;
+  result["center_of_mass_height_m"] = center_height / free.size();
+  return result;
+}
+
+}  // namespace granular

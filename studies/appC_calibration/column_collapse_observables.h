@@ -1,0 +1,26 @@
+// column_collapse_observables.h -- what the column-collapse study measures on its final pile
+// (thesis App. C.1): the angle of repose from side silhouettes, as the experiment's photograph
+// of the pile does, plus the pile height and run-out.
+#ifndef STUDIES_APPC_CALIBRATION_COLUMN_COLLAPSE_OBSERVABLES_H_
+#define STUDIES_APPC_CALIBRATION_COLUMN_COLLAPSE_OBSERVABLES_H_
+
+#include <map>
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "granular/io/snapshot.h"
+
+namespace granular {
+
+// Side-view silhouette rule: project the free particles onto the x-z (and y-z) plane, take the
+// highest particle top z + r in bins one mean diameter wide, and fit a straight line to each
+// flank's bins whose silhouette lies between 20% and 80% of the pile height (this excludes the
+// rounded crest and the one-grain-thick toe). theta_r is the mean of the four flank angles.
+// Heights are measured from `floor_z` [m].
+absl::StatusOr<std::map<std::string, double>> ColumnCollapseObservables(const Snapshot& final,
+                                                                        double floor_z,
+                                                                        double mean_diameter);
+
+}  // namespace granular
+
+#endif  // STUDIES_APPC_CALIBRATION_COLUMN_COLLAPSE_OBSERVABLES_H_

@@ -1,0 +1,46 @@
+package(default_visibility = ["//visibility:public"])
+
+exports_files(["run_golden_test.sh"])
+
+cc_library(
+    name = "version",
+    hdrs = ["version.h"],
+)
+
+cc_library(
+    name = "golden",
+    srcs = ["golden.cc"],
+    hdrs = ["golden.h"],
+    deps = [
+        "//proto:granular_cc_proto",
+        "@system_libs//:absl",
+        "@system_libs//:protobuf",
+    ],
+)
+
+cc_test(
+    name = "golden_test",
+    size = "small",
+    srcs = ["golden_test.cc"],
+    deps = [
+        ":golden",
+        "@system_libs//:gtest_main",
+    ],
+)
+
+cc_library(
+    name = "study_main",
+    srcs = ["study_main.cc"],
+    hdrs = ["study_main.h"],
+    deps = [
+        ":golden",
+        ":version",
+        "//granular/common:status_macros",
+        "//granular/io:hdf5_writer",
+        "//granular/io:xdmf_sidecar",
+        "//granular/sim:study_config",
+        "//granular/sim:study_runner",
+        "//proto:granular_cc_proto",
+        "@system_libs//:absl",
+    ],
+)

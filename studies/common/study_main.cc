@@ -1,0 +1,169 @@
+#include "studies/common/study_main.h"
+
+#include <sys/stat.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "absl/flags/flag.h"
+#include "absl/flags/parse.h"
+#include "absl/flags/usage.h"
+#include "absl/strings/str_cat.h"
+#include "granular/common/status_macros.h"
+#include "granular/io/hdf5_writer.h"
+#include "granular/io/xdmf_sidecar.h"
+#include "granular/sim/study_config.h"
+#include "studies/common/golden.h"
+#include "studies/common/version.h"
+
+ABSL_FLAG(std::string, config, "", "Study config (text proto). Default: the study's ci config.");
+ABSL_FLAG(std::string, output_dir, "",
+          "Where the HDF5 run file goes. Default: <workspace>/out/<study> under `bazel run`, "
+          "else ./out/<study>.");
+ABSL_FLAG(int, threads, 0, "OpenMP threads (0 = config or machine default). Output does not "
+                           "depend on it.");
+ABSL_FLAG(std::string, checkpoint, "", "Checkpoint file (written every "
+                                       "output.checkpoint_interval_steps steps).");
+ABSL_FLAG(bool, restart, false, "Continue from --checkpoint.");
+ABSL_FLAG(std::string, golden, "", "Golden file to compare the observables with; exit 1 if any "
+                                   "is out of tolerance.");
+ABSL_FLAG(std::string, write_golden, "",
+          "Write a golden file from this run's observables (tolerances from --tolerances).");
+ABSL_FLAG(std::string, tolerances, "", "Tolerance spec (text ToleranceSpec) for --write_golden.");
+ABSL_FLAG(bool, quiet, false, "No progress or summary on stderr.");
+ABSL_FLAG(bool, validate_only, false, "Validate the config and exit.");
+
+namespace granular {
+namespace {
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream file(path);
+  std::stringstream buffer;
+  buffer << file.rdbuf();
+  return buffer.str();
+}
+
+absl::Status MakeDirectories(const std::string& path) {
+  std::string partial;
+  std::stringstream parts(path);
+  std::string part;
+  if (!path.empty() && path[0] == '/') partial = "/";
+  while (std::getline(parts, part, '/')) {
+    if (part.empty()) continue;
+    partial += part + "/";
+    if (mkdir(partial.c_str(), 0755) != 0 && errno != EEXIST) {
+      return absl::UnavailableError(absl::StrCat("cannot create directory '", partial, "'"));
+    }
+  }
+  return absl::OkStatus();
+}
+
+std::string DirectoryOf(const std::string& path) {
+  const size_t slash = path.rfind('/');
+  return slash == std::string::npos ? "." : path.substr(0, slash);
+}
+
+absl::Status WriteRunFile(const std::string& path, const proto::Study& study,
+                          const std::string& config_text, const RunRecord& record,
+                          const std::map<std::string, double>& observables) {
+  RunMetadata metadata;
+  metadata.study_name = study.name();
+  metadata.config_text = config_text;
+  metadata.seed = study.seed();
+  metadata.project_version = kProjectVersion;
+  metadata.dimension = study.dimension();
+  metadata.extra["time_step_s"] = absl::StrCat(record.info.time_step);
+  metadata.extra["normal_stiffness_n_per_m"] = absl::StrCat(record.info.normal_stiffness);
+  metadata.extra["mean_diameter_m"] = absl::StrCat(record.info.mean_diameter);
+  ASSIGN_OR_RETURN(RunWriter writer, RunWriter::Create(path, metadata));
+  for (const Snapshot& frame : record.frames) RETURN_IF_ERROR(writer.AppendFrame(frame));
+  const TimeSeries& series = record.time_series;
+  for (size_t k = 0; k < series.times.size(); ++k) {
+    std::vector<std::pair<std::string, double>> values;
+    for (size_t n = 0; n < series.names.size(); ++n) {
+      values.emplace_back(series.names[n], series.samples[k][n]);
+    }
+    RETURN_IF_ERROR(writer.AppendTimeSeriesSample(series.times[k], values));
+  }
+  RETURN_IF_ERROR(writer.WriteScalarResults(observables));
+  return writer.Finish();
+}
+
+absl::Status Run(const StudyDefinition& definition) {
+  const std::string config_path =
+      absl::GetFlag(FLAGS_config).empty() ? definition.default_config : absl::GetFlag(FLAGS_config);
+  ASSIGN_OR_RETURN(proto::Study study, LoadStudy(config_path));
+  RETURN_IF_ERROR(ValidateStudy(study));
+  if (absl::GetFlag(FLAGS_validate_only)) {
+    std::printf("%s: config is valid\n", config_path.c_str());
+    return absl::OkStatus();
+  }
+  const std::string config_text = ReadFile(config_path);
+
+  std::string output_dir = absl::GetFlag(FLAGS_output_dir);
+  if (output_dir.empty()) {
+    const char* workspace = std::getenv("BUILD_WORKSPACE_DIRECTORY");
+    output_dir = absl::StrCat(workspace != nullptr ? workspace : ".", "/out/", definition.name);
+  }
+  RETURN_IF_ERROR(MakeDirectories(output_dir));
+
+  RunOptions options;
+  options.base_dir = DirectoryOf(config_path);
+  options.threads = absl::GetFlag(FLAGS_threads);
+  options.checkpoint_path = absl::GetFlag(FLAGS_checkpoint);
+  options.restart = absl::GetFlag(FLAGS_restart);
+  options.quiet = absl::GetFlag(FLAGS_quiet);
+  ASSIGN_OR_RETURN(RunRecord record, RunStudy(study, options));
+  ASSIGN_OR_RETURN(auto observables, definition.extract(study, record));
+
+  const std::string run_path = absl::StrCat(output_dir, "/", study.output().path());
+  RETURN_IF_ERROR(WriteRunFile(run_path, study, config_text, record, observables));
+
+  std::printf("study %s (config %s, seed %llu)\n", study.name().c_str(), config_path.c_str(),
+              static_cast<unsigned long long>(study.seed()));
+  std::printf("  %d free + %d fixed particles, d_mean = %.4g m, k_n = %.6g N/m, dt = %.6g s "
+              "(t_c/%.3g)\n",
+              record.info.free_particles, record.info.fixed_particles, record.info.mean_diameter,
+              record.info.normal_stiffness, record.info.time_step,
+              record.info.collision_time / record.info.time_step);
+  std::printf("  %lld steps, %.3g particle-steps in %.1f s (%.3g particle-steps/s)\n",
+              static_cast<long long>(record.steps), static_cast<double>(record.particle_steps),
+              record.wall_seconds, record.particle_steps / std::max(record.wall_seconds, 1e-9));
+  for (const auto& [name, value] : observables) std::printf("  %-40s %.6g\n", name.c_str(), value);
+  std::printf("  wrote %s\n  wrote %s\n", run_path.c_str(),
+              XdmfPathForRunFile(run_path).c_str());
+
+  if (!absl::GetFlag(FLAGS_write_golden).empty()) {
+    ASSIGN_OR_RETURN(proto::ToleranceSpec spec, ReadToleranceSpec(absl::GetFlag(FLAGS_tolerances)));
+    ASSIGN_OR_RETURN(proto::GoldenSet golden,
+                     MakeGolden(study.name(), config_path, spec, observables));
+    RETURN_IF_ERROR(WriteGoldenFile(absl::GetFlag(FLAGS_write_golden), golden));
+    std::printf("  wrote golden %s\n", absl::GetFlag(FLAGS_write_golden).c_str());
+  }
+  if (!absl::GetFlag(FLAGS_golden).empty()) {
+    ASSIGN_OR_RETURN(proto::GoldenSet golden, ReadGoldenFile(absl::GetFlag(FLAGS_golden)));
+    RETURN_IF_ERROR(CheckGolden(golden, observables));
+    std::printf("  golden %s: all %d quantities within tolerance\n",
+                absl::GetFlag(FLAGS_golden).c_str(), golden.values_size());
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+int StudyMain(int argc, char** argv, const StudyDefinition& definition) {
+  absl::SetProgramUsageMessage(absl::StrCat(
+      "Runs the ", definition.name, " study: bazel run //studies/...:", definition.name,
+      " -- [--config=<file.pbtxt>] [--output_dir=<dir>] [--threads=N] [--golden=<file>]"));
+  absl::ParseCommandLine(argc, argv);
+  const absl::Status status = Run(definition);
+  if (!status.ok()) {
+    std::fprintf(stderr, "error: %s\n", std::string(status.message()).c_str());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace granular

@@ -1,0 +1,40 @@
+# Cross-package integration tests: config validation, determinism, checkpoint/restart.
+exports_files(glob(["configs/*.pbtxt"]))
+
+cc_test(
+    name = "config_validation_test",
+    size = "small",
+    srcs = ["config_validation_test.cc"],
+    data = ["configs/tiny_collapse.pbtxt"],
+    deps = [
+        "//granular/sim:build_system",
+        "//granular/sim:study_config",
+        "@system_libs//:gtest_main",
+    ],
+)
+
+cc_test(
+    name = "checkpoint_restart_test",
+    size = "medium",
+    srcs = ["checkpoint_restart_test.cc"],
+    data = ["configs/tiny_collapse.pbtxt"],
+    deps = [
+        "//granular/sim:study_config",
+        "//granular/sim:study_runner",
+        "@system_libs//:gtest_main",
+    ],
+)
+
+sh_test(
+    name = "study_determinism_test",
+    size = "medium",
+    srcs = ["study_determinism_test.sh"],
+    args = [
+        "$(rootpath //studies/appC_calibration:column_collapse)",
+        "$(rootpath configs/tiny_collapse.pbtxt)",
+    ],
+    data = [
+        "configs/tiny_collapse.pbtxt",
+        "//studies/appC_calibration:column_collapse",
+    ],
+)
