@@ -24,3 +24,11 @@ cc_binary(
         "//studies/common:study_main",
     ],
 )
+
+study_golden_test(
+    name = "column_collapse_ci_golden_test",
+    size = "large",
+    binary = ":column_collapse",
+    config = "configs/column_collapse_ci.pbtxt",
+    golden = "golden/column_collapse_ci.golden.pbtxt",
+)

@@ -1,0 +1,178 @@
+#include "analysis/coarse_grain/coarse_grain.h"
+
+#include <cmath>
+
+#include "Eigen/Geometry"
+#include "granular/common/constants.h"
+#include "gtest/gtest.h"
+
+namespace granular::analysis {
+namespace {
+
+constexpr double kDiameter = 1.125e-3;      // d̄ [m]
+constexpr double kShearRate = 20.0;         // γ̇_0 [1/s]
+constexpr double kContactForce = 2e-4;      // [N]
+constexpr double kSolidDensity = 2450.0;    // ρ_s [kg/m^3], glass
+constexpr double kDrumSpeed = 33.69 * kDegreesToRadians;  // ω [rad/s]
+constexpr int kNx = 8, kNy = 24, kNz = 12;  // periodic simple cubic lattice of spacing d̄
+// Round-off of sums of a few thousand O(1)-relative terms.
+constexpr double kRelative = 1e-9;
+
+// Frame F has the lattice at (i, j, k) d̄; in F the velocity is simple shear
+// v = (0, γ̇_0 (z − z_0), 0) and every lattice bond (periodic) carries a compressive force F.
+Snapshot ShearedLattice(const Frame& frame) {
+  Snapshot snapshot;
+  const double z0 = 4.0 * kDiameter;
+  auto world = [&frame](const Eigen::Vector3d& p_F) {
+    return Eigen::Vector3d(frame.origin_W + frame.rotation_WF * p_F);
+  };
+  auto id = [](int i, int j, int k) { return static_cast<int64_t>(i + kNx * (j + kNy * k)); };
+  for (int k = 0; k < kNz; ++k) {
+    for (int j = 0; j < kNy; ++j) {
+      for (int i = 0; i < kNx; ++i) {
+        const Eigen::Vector3d p_F = Eigen::Vector3d((i + 0.5), (j + 0.5), (k + 0.5)) * kDiameter;
+        snapshot.particles.ids.push_back(id(i, j, k));
+        snapshot.particles.positions.push_back(world(p_F));
+        snapshot.particles.velocities.push_back(
+            frame.rotation_WF * Eigen::Vector3d(0.0, kShearRate * (p_F.z() - z0), 0.0));
+        snapshot.particles.radii.push_back(0.5 * kDiameter);
+        snapshot.particles.masses.push_back(1e-6);
+        for (int axis = 0; axis < 3; ++axis) {
+          const int ni = (i + (axis == 0)) % kNx, nj = (j + (axis == 1)) % kNy,
+                    nk = (k + (axis == 2)) % kNz;
+          const Eigen::Vector3d branch_F = kDiameter * Eigen::Vector3d::Unit(axis);
+          ContactFrame& c = snapshot.contacts;
+          c.first_ids.push_back(id(i, j, k));
+          c.second_ids.push_back(id(ni, nj, nk));
+          c.wall_indices.push_back(-1);
+          c.points.push_back(world(p_F + 0.5 * branch_F));
+          c.normals.push_back(-(frame.rotation_WF * Eigen::Vector3d::Unit(axis)));
+          c.normal_forces.push_back(-kContactForce *
+                                    (frame.rotation_WF * Eigen::Vector3d::Unit(axis)));
+          c.tangential_forces.push_back(Eigen::Vector3d::Zero());
+          c.branch_vectors.push_back(frame.rotation_WF * branch_F);
+        }
+      }
+    }
+  }
+  snapshot.domain_min = Eigen::Vector3d::Zero();
+  snapshot.domain_max = Eigen::Vector3d(kNx, kNy, kNz) * kDiameter;
+  snapshot.periodic[0] = snapshot.periodic[1] = snapshot.periodic[2] = true;
+  return snapshot;
+}
+
+// Grid on lattice points i = 2..5, k = 3..8 at y = 12.5 d̄. Boxes 2.5 × 20.5 × 2.5 d̄ keep every
+// lattice point and bond midpoint off the box faces: each box holds 3 × 21 × 3 particles and
+// 126 x-, 180 y- and 126 z-bonds.
+CoarseGrainGrid LatticeGrid(const Frame& frame) {
+  CoarseGrainGrid grid;
+  grid.frame = frame;
+  for (int i = 2; i <= 5; ++i) grid.x_values.push_back((i + 0.5) * kDiameter);
+  for (int k = 3; k <= 8; ++k) grid.z_values.push_back((k + 0.5) * kDiameter);
+  grid.y_center = 12.5 * kDiameter;
+  grid.box_size = Eigen::Vector3d(2.5, 20.5, 2.5) * kDiameter;
+  return grid;
+}
+
+CoarseGrainOptions Options(bool volume_fraction) {
+  CoarseGrainOptions options;
+  options.mean_diameter = kDiameter;
+  options.solid_density = kSolidDensity;
+  options.drum_angular_speed = kDrumSpeed;
+  options.compute_volume_fraction = volume_fraction;
+  return options;
+}
+
+void ExpectAnalyticFields(const CoarseGrainedFields& fields) {
+  const double volume = 2.5 * 20.5 * 2.5 * kDiameter * kDiameter * kDiameter;
+  const double unit = kContactForce * kDiameter / volume;  // F d̄ / V [Pa]
+  const double pressure = unit * (126 + 180 + 126) / 3.0;
+  // s = F d̄/V · diag(18, −36, 18), so τ = sqrt(s:s/2) = sqrt(972) F d̄/V.
+  const double shear_stress = std::sqrt(972.0) * unit;
+  for (int iz = 0; iz < fields.grid.z_count(); ++iz) {
+    for (int ix = 0; ix < fields.grid.x_count(); ++ix) {
+      const BoxFields& box = fields.at(ix, iz);
+      ASSERT_TRUE(box.velocity.has_value());
+      EXPECT_DOUBLE_EQ(box.mean_particle_count, 189.0);
+      EXPECT_NEAR(box.velocity->y(), kShearRate * (box.z - 4.0 * kDiameter),
+                  kRelative * kShearRate * kDiameter);
+      // Simple shear v_y = γ̇_0 z: γ̇_yz = γ̇_0/2, |γ̇^d| = γ̇_0 (central or one-sided alike).
+      ASSERT_TRUE(box.shear_rate_magnitude.has_value());
+      EXPECT_NEAR((*box.shear_rate)(1, 2), 0.5 * kShearRate, kRelative * kShearRate);
+      EXPECT_NEAR(*box.shear_rate_magnitude, kShearRate, kRelative * kShearRate);
+      // Three equally weighted layers at z_c, z_c ± d̄: δv = γ̇_0 d̄ sqrt(2/3).
+      EXPECT_NEAR(*box.velocity_fluctuation, kShearRate * kDiameter * std::sqrt(2.0 / 3.0),
+                  1e-6 * kShearRate * kDiameter);
+      EXPECT_NEAR(*box.pressure, pressure, kRelative * pressure);
+      EXPECT_NEAR(*box.shear_stress, shear_stress, kRelative * pressure);
+      EXPECT_NEAR(*box.friction_ratio, shear_stress / pressure, kRelative);
+      EXPECT_NEAR(*box.inertial_number,
+                  kShearRate * kDiameter * std::sqrt(kSolidDensity / pressure), 1e-8);
+      EXPECT_NEAR(*box.local_deformation, kShearRate * kPi / kDrumSpeed, 1e-8);
+      EXPECT_DOUBLE_EQ(*box.coordination_number, 6.0);
+      // χ^c ∝ diag(126, 180, 126): major along y, so θ_c = θ_f = 0 in the y-z plane, δθ = 0.
+      ASSERT_TRUE(box.theta_c.has_value() && box.theta_f.has_value());
+      EXPECT_NEAR(std::sin(*box.theta_c), 0.0, 1e-9);
+      EXPECT_NEAR(*box.misalignment, 0.0, 1e-9);
+    }
+  }
+}
+
+TEST(CoarseGrainTest, SimpleShearInARotatedFrameGivesBackItsRate) {
+  Frame frame;
+  frame.origin_W = Eigen::Vector3d(0.1, -0.2, 0.05);
+  frame.rotation_WF =
+      Eigen::AngleAxisd(0.6, Eigen::Vector3d(1.0, 0.2, -0.3).normalized()).toRotationMatrix();
+  const Snapshot snapshot = ShearedLattice(frame);
+  const CoarseGrainedFields fields =
+      CoarseGrain({snapshot, snapshot}, LatticeGrid(frame), Options(false)).value();
+  EXPECT_EQ(fields.snapshot_count, 2);
+  ExpectAnalyticFields(fields);
+  EXPECT_FALSE(fields.at(0, 0).volume_fraction.has_value());
+  const std::vector<WidthAverage> speed = WidthAveraged(
+      fields, [](const BoxFields& box) { return box.speed; });
+  ASSERT_EQ(speed.size(), 6u);
+  EXPECT_EQ(speed[2].count, 4);
+  EXPECT_NEAR(*speed[2].mean, kShearRate * std::abs(speed[2].z - 4.0 * kDiameter),
+              kRelative * kShearRate * kDiameter);
+  EXPECT_NEAR(speed[2].spread, 0.0, 1e-9 * kShearRate * kDiameter);
+}
+
+// Axis-aligned version in the periodic domain: the radical Voronoi cells are cubes of edge d̄
+// around spheres of diameter d̄, so φ = π/6 in every box.
+TEST(CoarseGrainTest, VolumeFractionOfTouchingCubicLatticeIsPiOverSix) {
+  const Frame frame;
+  const CoarseGrainedFields fields =
+      CoarseGrain({ShearedLattice(frame)}, LatticeGrid(frame), Options(true)).value();
+  ExpectAnalyticFields(fields);
+  for (const BoxFields& box : fields.boxes) {
+    ASSERT_TRUE(box.volume_fraction.has_value());
+    EXPECT_NEAR(*box.volume_fraction, kPi / 6.0, 1e-9);
+  }
+}
+
+TEST(CoarseGrainTest, EmptyBoxesAreUndefinedAndBadInputFails) {
+  const Frame frame;
+  CoarseGrainGrid grid = LatticeGrid(frame);
+  grid.z_values.push_back(1.0);  // far outside the lattice: no particles, no contacts
+  const CoarseGrainedFields fields =
+      CoarseGrain({ShearedLattice(frame)}, grid, Options(false)).value();
+  const BoxFields& empty = fields.at(0, grid.z_count() - 1);
+  EXPECT_FALSE(empty.velocity.has_value());
+  EXPECT_FALSE(empty.pressure.has_value());
+  EXPECT_FALSE(empty.misalignment.has_value());
+  EXPECT_FALSE(empty.inertial_number.has_value());
+  EXPECT_FALSE(CoarseGrain({}, grid, Options(false)).ok());
+  CoarseGrainOptions no_density = Options(false);
+  no_density.solid_density = 0.0;
+  EXPECT_FALSE(CoarseGrain({ShearedLattice(frame)}, grid, no_density).ok());
+  const CoarseGrainGrid drum = DrumCentreGrid(frame, kDiameter, -8 * kDiameter, 9 * kDiameter,
+                                              100 * kDiameter)
+                                   .value();
+  EXPECT_EQ(drum.x_count(), 18);
+  EXPECT_EQ(drum.z_count(), 101);
+  EXPECT_NEAR(drum.box_size.y(), 20 * kDiameter, 1e-15);
+}
+
+}  // namespace
+}  // namespace granular::analysis

@@ -1,0 +1,113 @@
+#include "analysis/layers/layers.h"
+
+#include <cmath>
+
+#include "granular/common/rng.h"
+#include "gtest/gtest.h"
+
+namespace granular::analysis {
+namespace {
+
+constexpr double kMeanDiameter = 1.125e-3;  // d̄ [m], thesis §3.2
+
+// Synthetic drum-centre profiles on the §3.3 grid (spacing d̄, depth 0..100 d̄) with known
+// breakpoints, shaped like Fig. 3.3: δθ falls from 35° to a 10° plateau at z_1 = 8 d̄, rises
+// from z_2 = 30 d̄ to 50° at z_3 = 55 d̄, then relaxes by −0.2°/d̄. |v| decays linearly to z_1,
+// exponentially (λ = 4 d̄) to z_th = z_2, then with λ = 15 d̄ below. I = 0.1 at z_1 and decays
+// exponentially (λ_I = 2.5 d̄).
+constexpr double kZ1 = 8.0, kZ2 = 30.0, kZ3 = 55.0;  // [d̄]
+constexpr double kPlateauDeg = 10.0;
+
+double MisalignmentDeg(double z) {  // z in d̄
+  if (z <= kZ1) return 35.0 + (kPlateauDeg - 35.0) * z / kZ1;
+  if (z <= kZ2) return kPlateauDeg;
+  if (z <= kZ3) return kPlateauDeg + (50.0 - kPlateauDeg) * (z - kZ2) / (kZ3 - kZ2);
+  return 50.0 - 0.2 * (z - kZ3);
+}
+
+double Speed(double z) {  // [m/s]
+  const double v1 = 0.05;
+  if (z <= kZ1) return v1 * (1.0 + 0.1 * (kZ1 - z));
+  if (z <= kZ2) return v1 * std::exp(-(z - kZ1) / 4.0);
+  return v1 * std::exp(-(kZ2 - kZ1) / 4.0) * std::exp(-(z - kZ2) / 15.0);
+}
+
+LayerProfiles MakeProfiles(double misalignment_noise_deg, double relative_speed_noise,
+                           uint64_t seed) {
+  Rng rng(seed);
+  LayerProfiles profiles;
+  for (int k = 0; k <= 100; ++k) {
+    const double z = k;
+    profiles.misalignment.depth.push_back(z * kMeanDiameter);
+    profiles.misalignment.value.push_back(MisalignmentDeg(z) +
+                                          rng.Normal(0.0, misalignment_noise_deg));
+    profiles.speed.depth.push_back(z * kMeanDiameter);
+    profiles.speed.value.push_back(Speed(z) * (1.0 + rng.Normal(0.0, relative_speed_noise)));
+    profiles.inertial_number.depth.push_back(z * kMeanDiameter);
+    profiles.inertial_number.value.push_back(0.1 * std::exp(-(z - kZ1) / 2.5));
+  }
+  // φ rises from 0 above the surface (z_surf = −2.5 d̄) to 0.6 in the bed: a linear ramp from
+  // −4 d̄ to −1 d̄, so φ = 0.3 (half the max) exactly at −2.5 d̄.
+  for (int k = -10; k <= 10; ++k) {
+    const double z = k;
+    const double phi = 0.6 * std::clamp((z + 4.0) / 3.0, 0.0, 1.0);
+    profiles.volume_fraction.depth.push_back(z * kMeanDiameter);
+    profiles.volume_fraction.value.push_back(phi);
+  }
+  return profiles;
+}
+
+// Without noise the profile is continuous piecewise linear with knots on samples, so the
+// breakpoints come back to round-off.
+TEST(LayersTest, NoiselessProfilesGiveExactBreakpoints) {
+  const LayerSummary summary = AnalyseLayers(MakeProfiles(0.0, 0.0, 1)).value();
+  const double tolerance = 1e-6 * kMeanDiameter;
+  EXPECT_NEAR(summary.misalignment.z_1, kZ1 * kMeanDiameter, tolerance);
+  EXPECT_NEAR(summary.misalignment.z_2, kZ2 * kMeanDiameter, tolerance);
+  EXPECT_NEAR(summary.misalignment.z_3, kZ3 * kMeanDiameter, tolerance);
+  EXPECT_NEAR(summary.misalignment.plateau_misalignment, kPlateauDeg, 1e-9);
+  EXPECT_NEAR(summary.velocity.z_th, kZ2 * kMeanDiameter, tolerance);
+  EXPECT_NEAR(summary.velocity.decay_length, 4.0 * kMeanDiameter, 1e-9 * kMeanDiameter);
+  ASSERT_TRUE(summary.z_surf.has_value());
+  EXPECT_NEAR(*summary.z_surf, -2.5 * kMeanDiameter, tolerance);
+  EXPECT_NEAR(*summary.flow_thickness, (kZ2 + 2.5) * kMeanDiameter, tolerance);
+  EXPECT_NEAR(*summary.inertial_number_at_z1, 0.1, 1e-9);
+  EXPECT_NEAR(*summary.inertial_number_at_zth, 0.1 * std::exp(-(kZ2 - kZ1) / 2.5), 1e-12);
+}
+
+// With 1° noise on δθ (typical across-width variation in Fig. 3.3) and 3 % on |v|, the
+// breakpoints are found within 1.5 d̄: the slopes either side of each knot differ by
+// >= 1.6°/d̄, so a misplacement by 2 d̄ costs more than the noise can buy back.
+TEST(LayersTest, NoisyProfilesGiveBreakpointsWithinOneAndAHalfDiameters) {
+  const double tolerance = 1.5 * kMeanDiameter;
+  for (const uint64_t seed : {11u, 12u, 13u}) {
+    const LayerSummary summary = AnalyseLayers(MakeProfiles(1.0, 0.03, seed)).value();
+    EXPECT_NEAR(summary.misalignment.z_1, kZ1 * kMeanDiameter, tolerance);
+    EXPECT_NEAR(summary.misalignment.z_2, kZ2 * kMeanDiameter, tolerance);
+    EXPECT_NEAR(summary.misalignment.z_3, kZ3 * kMeanDiameter, tolerance);
+    // Plateau mean of ~22 samples with σ = 1°: SE ≈ 0.2°, allow 1°.
+    EXPECT_NEAR(summary.misalignment.plateau_misalignment, kPlateauDeg, 1.0);
+    EXPECT_NEAR(summary.velocity.z_th, kZ2 * kMeanDiameter, tolerance);
+    EXPECT_NEAR(summary.velocity.decay_length, 4.0 * kMeanDiameter,
+                3.0 * summary.velocity.decay_length_error);
+    EXPECT_NEAR(*summary.inertial_number_at_z1, 0.1, 0.1 * (std::exp(1.5 / 2.5) - 1.0));
+  }
+}
+
+TEST(LayersTest, MalformedOrFeatureLessProfilesAreErrors) {
+  DepthProfile flat;
+  for (int k = 0; k < 5; ++k) {
+    flat.depth.push_back(k);
+    flat.value.push_back(1.0);
+  }
+  EXPECT_FALSE(DetectMisalignmentLayers(flat).ok());  // too short
+  DepthProfile unordered{{0.0, 2.0, 1.0}, {1.0, 1.0, 1.0}};
+  EXPECT_EQ(InterpolateProfile(unordered, 0.5).status().code(),
+            absl::StatusCode::kInvalidArgument);
+  DepthProfile dense{{0.0, 1.0, 2.0}, {0.6, 0.6, 0.6}};
+  EXPECT_FALSE(FreeSurfaceDepth(dense).ok());  // surface above the profile
+  EXPECT_EQ(InterpolateProfile(dense, 3.0).status().code(), absl::StatusCode::kOutOfRange);
+}
+
+}  // namespace
+}  // namespace granular::analysis

@@ -1,0 +1,24 @@
+package(default_visibility = ["//visibility:public"])
+
+cc_library(
+    name = "stress",
+    srcs = ["stress.cc"],
+    hdrs = ["stress.h"],
+    deps = [
+        "//analysis/region",
+        "//granular/io:snapshot",
+        "@system_libs//:absl",
+        "@system_libs//:eigen",
+    ],
+)
+
+cc_test(
+    name = "stress_test",
+    size = "small",
+    srcs = ["stress_test.cc"],
+    deps = [
+        ":stress",
+        "//granular/common:constants",
+        "@system_libs//:gtest_main",
+    ],
+)

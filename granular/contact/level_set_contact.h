@@ -1,0 +1,87 @@
+// level_set_contact.h -- LS-DEM contact detection between two level-set particles (thesis §2.2,
+// Fig. 2.1b, eq. 2.5-2.6 and Appendix A eq. A.2).
+//
+// Master-slave: every surface node of the master, mapped into the slave's body frame, is tested
+// against the slave's level set; φ_s(x) < 0 means the node penetrates by d = −φ_s(x). With
+// `both_directions` the roles are then swapped, so neither particle's surface is privileged.
+// The result is a list of contact points; the force law is applied by the caller (shared with the
+// DEM engine: Hooke f_n = k_n d n with a Coulomb-capped tangential spring, hooke_contact.h).
+//
+// Rules for which points are returned and how they are weighted:
+//   kSumOverNodes    every penetrating node (eq. 2.5-2.6): the total force grows with the node
+//                    count at fixed overlap, the mesh dependence of Appendix A.
+//   kMaxPenetration  only the node of largest d over both directions (eq. A.2, the thesis's
+//                    choice): mesh-independent for disks, and → DEM as nodes are refined; with
+//                    sparse nodes d underestimates the true overlap by up to ≈ R α² (α = half the
+//                    angular node spacing) because no node may sit where the overlap is deepest.
+//   kAreaWeighted    every penetrating node with its surface-area share A_z (surface_nodes.h),
+//                    halved when both directions are sampled (both surfaces sample the same
+//                    contact patch); a pressure-like law f_z = k_p d_z A_z n_z [k_p in Pa/m] then
+//                    integrates k_p d over the patch and converges under node refinement.
+//
+// Conventions (as hooke_contact.h and io/snapshot.h): the normal points from `second` towards
+// `first`; a force k d n acts on `first` and its reaction on `second`. SI units; 2D shapes use the
+// z = 0 plane and poses rotating about z.
+#ifndef GRANULAR_CONTACT_LEVEL_SET_CONTACT_H_
+#define GRANULAR_CONTACT_LEVEL_SET_CONTACT_H_
+
+#include <cstdint>
+#include <vector>
+
+#include "Eigen/Core"
+#include "Eigen/Geometry"
+#include "granular/geometry/level_set_shape.h"
+
+namespace granular {
+
+// Body frame B of a particle (origin at its centroid, principal axes) in the world W.
+struct Pose {
+  Eigen::Vector3d position_W = Eigen::Vector3d::Zero();                // centroid [m]
+  Eigen::Quaterniond orientation_WB = Eigen::Quaterniond::Identity();  // body -> world
+};
+
+enum class LevelSetContactRule { kSumOverNodes, kMaxPenetration, kAreaWeighted };
+
+struct LevelSetContactOptions {
+  LevelSetContactRule rule = LevelSetContactRule::kMaxPenetration;
+  bool both_directions = true;
+};
+
+struct LevelSetContactPoint {
+  // Midpoint of the overlap along the normal: the penetrating node moved by d/2 towards the
+  // slave's surface [m], world frame.
+  Eigen::Vector3d point_W = Eigen::Vector3d::Zero();
+  // Unit normal, from `second` towards `first`: the slave's outward ∇φ at the node (negated when
+  // the node belongs to `second`), world frame.
+  Eigen::Vector3d normal_W = Eigen::Vector3d::UnitX();
+  double overlap = 0.0;  // d = −φ_slave(node) > 0 [m]
+  // kAreaWeighted: the force weight A_z [m²] (2D: [m], per unit thickness), already halved when
+  // both directions are sampled. Other rules: the node's area share, for information.
+  double area = 0.0;
+  // Stable per node for a given (first, second) ordering: (direction << 32) | node index, with
+  // direction 0 for nodes of `first` and 1 for nodes of `second`. Use (pair, key) to keep
+  // per-node tangential history with kSumOverNodes; with kMaxPenetration the key changes when
+  // another node becomes the deepest.
+  uint64_t key = 0;
+};
+
+// Bounding-sphere test used for early rejection: false when the centres are farther apart than
+// the sum of the bounding radii, in which case no node can penetrate (level_set_shape.h).
+bool BoundingSpheresOverlap(const LevelSetShape& first, const Pose& pose_first,
+                            const LevelSetShape& second, const Pose& pose_second);
+
+// Clears `points` and fills it per `options.rule`; returns the number of points (0: no contact).
+// Nodes outside the slave's bounding sphere are skipped without a level-set lookup.
+int DetectLevelSetContact(const LevelSetShape& first, const Pose& pose_first,
+                          const LevelSetShape& second, const Pose& pose_second,
+                          const LevelSetContactOptions& options,
+                          std::vector<LevelSetContactPoint>* points);
+
+// Key helpers.
+inline uint64_t LevelSetContactKey(int direction, int node) {
+  return (static_cast<uint64_t>(direction) << 32) | static_cast<uint32_t>(node);
+}
+
+}  // namespace granular
+
+#endif  // GRANULAR_CONTACT_LEVEL_SET_CONTACT_H_

@@ -1,0 +1,41 @@
+# DEM physics test battery: every expected value comes from an analytic argument (see each
+# file's header), every tolerance says where it comes from (CONVENTIONS.md §7).
+package(default_visibility = ["//visibility:private"])
+
+cc_library(
+    name = "dem_test_util",
+    testonly = True,
+    hdrs = ["dem_test_util.h"],
+    deps = [
+        "//granular/sim:dem_system",
+        "@system_libs//:eigen",
+        "@system_libs//:gtest",
+    ],
+)
+
+cc_test(
+    name = "collision_test",
+    size = "small",
+    srcs = ["collision_test.cc"],
+    deps = [
+        ":dem_test_util",
+        "//granular/sim:dem_system",
+        "@system_libs//:eigen",
+        "@system_libs//:gtest_main",
+    ],
+)
+
+[cc_test(
+    name = name,
+    size = "small",
+    srcs = [name + ".cc"],
+    deps = [
+        ":dem_test_util",
+        "//granular/common:rng",
+        "//granular/sim:dem_system",
+        "@system_libs//:eigen",
+        "@system_libs//:gtest_main",
+    ],
+) for name in [
+    "sliding_rolling_test",
+]]

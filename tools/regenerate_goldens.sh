@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# Regenerates every study's golden file from the code. Give the reason in the commit message.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bazel build //studies/...
+./bazel-bin/studies/appC_calibration/column_collapse \
+  --config=studies/appC_calibration/configs/column_collapse_ci.pbtxt \
+  --output_dir=out/goldens \
+  --tolerances=studies/appC_calibration/golden/column_collapse_ci.tolerances.pbtxt \
+  --write_golden="$PWD/studies/appC_calibration/golden/column_collapse_ci.golden.pbtxt"
