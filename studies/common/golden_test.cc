@@ -25,7 +25,7 @@ proto::GoldenSet TwoValueGolden() {
 
 TEST(GoldenTest, PassesInsideTolerance) {
   const proto::GoldenSet golden = TwoValueGolden();
-  EXPECT_TRUE(CheckGolden(golden, {{"angle_of_repose_deg", 14.49}, {"pile_height_m", 0.0102}}).ok());
+  EXPECT_TRUE(CheckGolden(golden, {{"angle_of_repose_deg", 14.49}, {"pile_height_m", 0.0101}}).ok());
 }
 
 // The comparator must fail once a value moves beyond its tolerance, in either direction, for
