@@ -38,4 +38,61 @@ cc_test(
     ],
 ) for name in [
     "sliding_rolling_test",
+    "rolling_resistance_test",
+    "centered_damped_test",
+    "energy_test",
+]]
+
+cc_library(
+    name = "pile_builder",
+    testonly = True,
+    hdrs = ["pile_builder.h"],
+    deps = [
+        ":dem_test_util",
+        "//granular/common:rng",
+    ],
+)
+
+cc_test(
+    name = "statics_test",
+    size = "medium",
+    srcs = ["statics_test.cc"],
+    deps = [
+        ":dem_test_util",
+        ":pile_builder",
+        "//granular/sim:dem_system",
+        "@system_libs//:eigen",
+        "@system_libs//:gtest_main",
+    ],
+)
+
+cc_test(
+    name = "determinism_test",
+    size = "small",
+    srcs = ["determinism_test.cc"],
+    copts = ["-fopenmp"],
+    deps = [
+        ":dem_test_util",
+        ":pile_builder",
+        "//granular/sim:dem_system",
+        "@system_libs//:eigen",
+        "@system_libs//:gtest_main",
+        "@system_libs//:openmp",
+    ],
+)
+
+[cc_test(
+    name = name,
+    size = "small",
+    srcs = [name + ".cc"],
+    deps = [
+        ":dem_test_util",
+        "//granular/common:rng",
+        "//granular/sim:dem_system",
+        "@system_libs//:eigen",
+        "@system_libs//:gtest_main",
+    ],
+) for name in [
+    "periodic_test",
+    "disk_2d_test",
 ]]

@@ -1,0 +1,94 @@
+// Determinism: the engine promises the same bits for any thread count (dem_system.h: per-pair
+// force slots gathered per particle in list order). 300 frictional spheres with EPSD2 rolling
+// resistance (pairs and floor) fall onto a plane for 2000 steps with 1, 2 and 4 OpenMP threads;
+// positions, velocities and angular velocities must be bitwise equal, and two repeated runs
+// with 4 threads must be too. Exact comparison (==/memcmp): there is no tolerance to justify.
+#include <omp.h>
+
+#include <cstring>
+#include <vector>
+
+#include "gtest/gtest.h"
+#include "granular/sim/dem_system.h"
+#include "tests/dem/dem_test_util.h"
+#include "tests/dem/pile_builder.h"
+
+namespace granular {
+namespace {
+
+struct Trajectory {
+  std::vector<Eigen::Vector3d> positions, velocities, angular_velocities;
+  int64_t contacts = 0;
+};
+
+Trajectory RunFallingPile(int threads) {
+  const double stiffness = 1000.0, restitution = 0.5;
+  dem_test::PileSpec spec;
+  spec.speed = 0.5;
+  double total_mass = 0.0;
+  Particles particles = dem_test::BuildPile(spec, &total_mass);
+  // Pack the layers 2.3 mm apart (> 2 r_max) from z = 1.15 mm: they collide at once.
+  for (auto& x : particles.position) x.z() = 1.15e-3 + (x.z() - 1.5e-3) * (2.3 / 2.5);
+  PairParameters params = dem_test::RestitutionContact(stiffness, restitution);
+  params.tangential_stiffness = 2.0 / 7.0 * stiffness;
+  params.sliding_friction = 0.5;
+  params.rolling_model = RollingModel::kEpsd2;
+  params.rolling_friction = 0.05;
+
+  SystemSettings settings;
+  settings.box = dem_test::PileBox(spec);
+  settings.gravity = Eigen::Vector3d(0, 0, -9.81);
+  const double m_min = dem_test::SphereMass(spec.r_min, spec.density);
+  settings.time_step = dem_test::AnalyticCollisionTime(
+                           0.5 * m_min, stiffness,
+                           dem_test::AnalyticDamping(restitution, 0.5 * m_min, stiffness)) /
+                       50.0;
+  settings.neighbor_skin = 0.2e-3;
+  settings.threads = threads;
+  std::vector<WallEntry> walls = {dem_test::PlaneWall(
+      "floor", Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), 1, /*rolling_friction=*/true)};
+  DemSystem system(settings, particles, walls, dem_test::UniformPairTable(2, params));
+  // The setting must reach OpenMP, or the comparison below would compare 1 thread with itself.
+  EXPECT_EQ(omp_get_max_threads(), threads);
+  system.Initialize();
+  Trajectory result;
+  for (int s = 0; s < 2000; ++s) {
+    const absl::Status status = system.Step();
+    EXPECT_TRUE(status.ok()) << status.ToString();
+    if (!status.ok()) break;
+    result.contacts += system.ContactCount();
+  }
+  const Snapshot snapshot = system.MakeSnapshot(false);  // sorted by id
+  result.positions = snapshot.particles.positions;
+  result.velocities = snapshot.particles.velocities;
+  result.angular_velocities = snapshot.particles.angular_velocities;
+  return result;
+}
+
+bool SameBits(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b) {
+  return a.size() == b.size() &&
+         std::memcmp(a.data(), b.data(), a.size() * sizeof(Eigen::Vector3d)) == 0;
+}
+
+void ExpectIdentical(const Trajectory& a, const Trajectory& b, const char* what) {
+  EXPECT_TRUE(SameBits(a.positions, b.positions)) << what << ": positions differ";
+  EXPECT_TRUE(SameBits(a.velocities, b.velocities)) << what << ": velocities differ";
+  EXPECT_TRUE(SameBits(a.angular_velocities, b.angular_velocities))
+      << what << ": angular velocities differ";
+  EXPECT_EQ(a.contacts, b.contacts) << what;
+}
+
+TEST(DeterminismTest, BitwiseIdenticalForOneTwoFourThreadsAndRepeats) {
+  const Trajectory one = RunFallingPile(1);
+  const Trajectory two = RunFallingPile(2);
+  const Trajectory four = RunFallingPile(4);
+  const Trajectory four_again = RunFallingPile(4);
+  // Non-trivial: on average more than 10 pair contacts per step (measured ~23).
+  EXPECT_GT(one.contacts, 2000 * 10);
+  ExpectIdentical(one, two, "1 vs 2 threads");
+  ExpectIdentical(one, four, "1 vs 4 threads");
+  ExpectIdentical(four, four_again, "4 threads, repeated");
+}
+
+}  // namespace
+}  // namespace granular
