@@ -10,3 +10,26 @@ cc_binary(
         "@system_libs//:benchmark_main",
     ],
 )
+
+cc_binary(
+    name = "settle_workload",
+    srcs = ["settle_workload.cc"],
+    tags = ["benchmark"],
+    deps = [
+        "//granular/sim:build_system",
+        "//granular/sim:study_config",
+        "@system_libs//:absl",
+    ],
+)
+
+# The LIGGGHTS comparison (issue 3). Needs `bash tools/setup.sh --with-peers`.
+sh_binary(
+    name = "vs_liggghts",
+    srcs = ["vs_liggghts.sh"],
+    data = [
+        "configs/settle_anchor.pbtxt",
+        "vs_liggghts.py",
+        ":settle_workload",
+    ],
+    tags = ["benchmark"],
+)

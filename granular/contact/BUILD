@@ -19,7 +19,6 @@ cc_library(
 
 cc_library(
     name = "rolling_resistance",
-    srcs = ["rolling_resistance.cc"],
     hdrs = ["rolling_resistance.h"],
     deps = [
         ":hooke_contact",

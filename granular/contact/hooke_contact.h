@@ -7,6 +7,8 @@
 #ifndef GRANULAR_CONTACT_HOOKE_CONTACT_H_
 #define GRANULAR_CONTACT_HOOKE_CONTACT_H_
 
+#include <cmath>
+
 #include "Eigen/Core"
 #include "granular/contact/pair_parameters.h"
 
@@ -44,6 +46,7 @@ struct ContactGeometry {
 struct ContactForce {
   Eigen::Vector3d normal_force;      // on body 1 [N]
   Eigen::Vector3d tangential_force;  // on body 1 [N]
+  double normal_magnitude;           // f_n . n [N]; negative while the dashpot pulls
 };
 
 // Advances `history` by one step `dt` and returns the force on body 1.
@@ -52,8 +55,58 @@ struct ContactForce {
 // where R projects the old spring onto the new tangent plane keeping its length (the contact
 // frame rotates with the bodies). At the Coulomb cap the spring is reset so k_t |Delta s|
 // equals the cap (slip), as in LIGGGHTS.
-ContactForce HookeContactForce(const PairParameters& params, const ContactGeometry& geometry,
-                               double dt, ContactHistory& history);
+// Inline: this is the innermost kernel of the pair loop.
+[[gnu::always_inline]] inline ContactForce HookeContactForce(const PairParameters& params, const ContactGeometry& geometry,
+                               double dt, ContactHistory& history) {
+  const Eigen::Vector3d& n = geometry.normal;
+  const double normal_speed = geometry.relative_velocity.dot(n);
+  const Eigen::Vector3d tangential_velocity = geometry.relative_velocity - normal_speed * n;
+
+  double gamma_n = params.absolute_normal_damping;
+  if (gamma_n < 0.0) {
+    gamma_n = params.restitution_damping_factor >= 0.0
+                  ? params.restitution_damping_factor *
+                        std::sqrt(geometry.effective_mass * params.normal_stiffness)
+                  : NormalDampingFromRestitution(params.restitution, geometry.effective_mass,
+                                                 params.normal_stiffness);
+  }
+  const double normal_magnitude =
+      params.normal_stiffness * geometry.overlap - gamma_n * normal_speed;
+
+  ContactForce result;
+  result.normal_force = normal_magnitude * n;
+  result.normal_magnitude = normal_magnitude;
+
+  // Rotate the stored spring into the current tangent plane, preserving its length.
+  Eigen::Vector3d& spring = history.tangential_displacement;
+  const double old_length_sq = spring.squaredNorm();
+  if (old_length_sq > 0.0) {
+    spring -= spring.dot(n) * n;
+    const double new_length_sq = spring.squaredNorm();
+    if (new_length_sq > 0.0) spring *= std::sqrt(old_length_sq / new_length_sq);
+  }
+  spring += tangential_velocity * dt;
+
+  Eigen::Vector3d tangential_force =
+      -params.tangential_stiffness * spring - params.tangential_damping * tangential_velocity;
+  const double cap = params.sliding_friction * std::abs(normal_magnitude);
+  const double tangential_sq = tangential_force.squaredNorm();
+  if (tangential_sq > cap * cap) {
+    if (tangential_sq > 0.0) {
+      tangential_force *= cap / std::sqrt(tangential_sq);
+    }
+    // Slip: the spring carries the capped force (minus the dashpot share).
+    if (params.tangential_stiffness > 0.0) {
+      spring = -(tangential_force + params.tangential_damping * tangential_velocity) /
+               params.tangential_stiffness;
+    } else {
+      spring.setZero();
+    }
+  }
+  result.tangential_force = tangential_force;
+  return result;
+}
+
 
 }  // namespace granular
 

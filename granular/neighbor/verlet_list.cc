@@ -18,16 +18,31 @@ struct CellGrid {
   double size;
   bool periodic[3];
 
-  CellGrid(const PeriodicBox& box, double cell_size) : size(cell_size) {
+  // A sparse bed in a huge box would need more cells than memory allows; past
+  // max(kMinimumCellBudget, kCellsPerParticle * n) cells the cells grow instead (correct, only
+  // less efficient).
+  static constexpr int64_t kMinimumCellBudget = int64_t{1} << 21;
+  static constexpr int64_t kCellsPerParticle = 8;
+
+  CellGrid(const PeriodicBox& box, double cell_size, int64_t particle_count) : size(cell_size) {
+    const int64_t budget = std::max(kMinimumCellBudget, kCellsPerParticle * particle_count);
+    Layout(box);
+    while (Total() > budget) {
+      size *= 1.25;
+      Layout(box);
+    }
+  }
+
+  void Layout(const PeriodicBox& box) {
     const Eigen::Vector3d length = box.Length();
     for (int axis = 0; axis < 3; ++axis) {
       periodic[axis] = box.periodic[axis];
       if (box.periodic[axis]) {
-        count[axis] = std::max(1, static_cast<int>(std::floor(length[axis] / cell_size)));
+        count[axis] = std::max(1, static_cast<int>(std::floor(length[axis] / size)));
         origin[axis] = box.min[axis];
       } else {
-        count[axis] = static_cast<int>(std::ceil(length[axis] / cell_size)) + 2;
-        origin[axis] = box.min[axis] - cell_size;
+        count[axis] = static_cast<int>(std::ceil(length[axis] / size)) + 2;
+        origin[axis] = box.min[axis] - size;
       }
     }
   }
@@ -57,7 +72,7 @@ struct CellGrid {
 std::vector<int32_t> VerletList::SpatialOrder(const std::vector<Eigen::Vector3d>& positions,
                                               const std::vector<int64_t>& ids,
                                               const PeriodicBox& box, double cell_size) {
-  const CellGrid grid(box, cell_size);
+  const CellGrid grid(box, cell_size, static_cast<int64_t>(positions.size()));
   const int32_t n = static_cast<int32_t>(positions.size());
   std::vector<int64_t> keys(n);
   for (int32_t i = 0; i < n; ++i) keys[i] = grid.Index(grid.Coordinates(positions[i], box));
@@ -77,7 +92,7 @@ void VerletList::Build(const std::vector<Eigen::Vector3d>& positions,
   double max_radius = 0.0;
   for (double r : radii) max_radius = std::max(max_radius, r);
   cell_size_ = 2.0 * max_radius + skin;
-  const CellGrid grid(box, cell_size_);
+  const CellGrid grid(box, cell_size_, n);
   for (int axis = 0; axis < 3; ++axis) {
     // With fewer than 3 cells a periodic pair could be found through two images.
     GRANULAR_CHECK(!box.periodic[axis] || grid.count[axis] >= 3,

@@ -34,6 +34,11 @@ class VerletList {
   // True once some particle has moved more than skin/2 since the last build (then a pair could
   // have come into contact unseen).
   bool NeedsRebuild(const std::vector<Eigen::Vector3d>& positions) const;
+  // The same test for one particle, for callers that fuse it into their own loop.
+  bool MovedTooFar(int32_t i, const Eigen::Vector3d& position) const {
+    if (static_cast<size_t>(i) >= reference_positions_.size()) return true;  // not built yet
+    return (position - reference_positions_[i]).squaredNorm() > 0.25 * skin_ * skin_;
+  }
 
   int64_t pair_count() const { return static_cast<int64_t>(second_.size()); }
   // Pairs of particle i as first member: [row_begin(i), row_begin(i+1)).

@@ -80,3 +80,23 @@ TEST(VerletListTest, RebuildTriggersAfterHalfSkin) {
 
 }  // namespace
 }  // namespace granular
+
+namespace granular {
+namespace {
+
+// A few millimetre beads in a 1 m box would need ~1e9 cells of the interaction size; the grid
+// must coarsen instead of exhausting memory, and still find the touching pair.
+TEST(VerletListTest, SparseBedInHugeBoxStaysBounded) {
+  PeriodicBox box;
+  box.max = Eigen::Vector3d(1.0, 1.0, 1.0);
+  std::vector<Eigen::Vector3d> positions = {Eigen::Vector3d(0.5, 0.5, 0.5),
+                                            Eigen::Vector3d(0.5019, 0.5, 0.5),
+                                            Eigen::Vector3d(0.1, 0.9, 0.3)};
+  VerletList list;
+  list.Build(positions, {1e-3, 1e-3, 1e-3}, {1, 1, 1}, box, 1e-4);
+  ASSERT_EQ(list.pair_count(), 1);
+  EXPECT_EQ(list.second(0), 1);
+}
+
+}  // namespace
+}  // namespace granular

@@ -21,7 +21,7 @@ struct ContactResponse {
 };
 
 // One contact law evaluation shared by pair and wall contacts.
-ContactResponse EvaluateContact(const PairParameters& params, bool with_rolling,
+[[gnu::always_inline]] inline ContactResponse EvaluateContact(const PairParameters& params, bool with_rolling,
                                 const Eigen::Vector3d& normal, double overlap,
                                 const Eigen::Vector3d& relative_velocity,
                                 const Eigen::Vector3d& relative_angular_velocity,
@@ -33,7 +33,7 @@ ContactResponse EvaluateContact(const PairParameters& params, bool with_rolling,
   response.force = force.normal_force + force.tangential_force;
   response.rolling_torque =
       with_rolling ? RollingResistanceTorque(params, normal, relative_angular_velocity,
-                                             effective_radius, force.normal_force.norm(), dt,
+                                             effective_radius, force.normal_magnitude, dt,
                                              history)
                    : Eigen::Vector3d::Zero();
   return response;
@@ -58,7 +58,7 @@ void DemSystem::Initialize() {
   UpdateWalls();
   ApplyPrescribedMotion();
   Rebuild(nullptr);
-  ComputeForces();
+  ComputeForces(0.0);
 }
 
 SystemState DemSystem::Save() const {
@@ -135,6 +135,13 @@ void DemSystem::Rebuild(
       }
     }
     wall_history_.swap(permuted);
+    std::vector<Eigen::Vector3d> permuted_forces(wall_force_.size());
+    for (size_t k = 0; k < order.size(); ++k) {
+      for (size_t w = 0; w < wall_count; ++w) {
+        permuted_forces[k * wall_count + w] = wall_force_[order[k] * wall_count + w];
+      }
+    }
+    wall_force_.swap(permuted_forces);
   }
 
   pairable_.resize(particles_.size());
@@ -146,9 +153,19 @@ void DemSystem::Rebuild(
   const int64_t pair_count = list_.pair_count();
   pair_history_.assign(pair_count, ContactHistory{});
   pair_force_.assign(pair_count, Eigen::Vector3d::Zero());
-  pair_torque_first_.assign(pair_count, Eigen::Vector3d::Zero());
   pair_torque_second_.assign(pair_count, Eigen::Vector3d::Zero());
   pair_touching_.assign(pair_count, 0);
+  const int32_t n = particles_.size();
+  crossing_offsets_.assign(n + 1, 0);
+  crossing_pairs_.clear();
+  for (int32_t j = 0; j < n; ++j) {
+    const int32_t block_begin = (j / kForceBlockSize) * kForceBlockSize;
+    for (int64_t k = list_.transposed_begin(j); k < list_.transposed_begin(j + 1); ++k) {
+      const int64_t pair = list_.transposed_pair(k);
+      if (list_.first_of(pair) < block_begin) crossing_pairs_.push_back(pair);
+    }
+    crossing_offsets_[j + 1] = static_cast<int64_t>(crossing_pairs_.size());
+  }
   for (int32_t i = 0; i < particles_.size(); ++i) {
     for (int64_t p = list_.row_begin(i); p < list_.row_begin(i + 1); ++p) {
       const int64_t id_i = particles_.id[i];
@@ -164,8 +181,8 @@ void DemSystem::Rebuild(
       pair_touching_[p] = 1;
     }
   }
-  // Forces from before the rebuild are still the forces of this configuration; re-slot them.
-  // (ComputeForces overwrites them in a normal step; Restore relies on the saved ones.)
+  // Pair force slots start empty: a normal step recomputes them right after this; Restore keeps
+  // the saved per-particle forces, so slots (used only by snapshots) fill at the next step.
 }
 
 void DemSystem::UpdateWalls() {
@@ -177,7 +194,8 @@ void DemSystem::UpdateWalls() {
   }
 }
 
-void DemSystem::ApplyPrescribedMotion() {
+bool DemSystem::ApplyPrescribedMotion() {
+  bool moved_far = false;
   for (int32_t i = 0; i < particles_.size(); ++i) {
     const int32_t group = particles_.motion_group[i];
     if (group < 0) continue;  // free, or static fixed
@@ -189,62 +207,83 @@ void DemSystem::ApplyPrescribedMotion() {
                                                     motion.center);
     particles_.velocity[i] = wall.VelocityAt(particles_.position[i], time_);
     particles_.angular_velocity[i] = wall.AngularVelocity(time_);
+    moved_far = moved_far || list_.MovedTooFar(i, particles_.position[i]);
   }
+  return moved_far;
 }
 
-void DemSystem::ComputeForces() {
+void DemSystem::ComputeForces(double closing_half_kick) {
   const double dt = settings_.time_step;
   const int32_t n = particles_.size();
-  const Particles& p = particles_;
+  Particles& p = particles_;
+  const int32_t block_count = (n + kForceBlockSize - 1) / kForceBlockSize;
 
+  // Phase 1, per block of rows: contacts whose both members lie in the block scatter straight
+  // into the block's force/torque accumulators (p.force / p.torque, zeroed first); contacts
+  // reaching into a later block leave their share for particle j in the pair's slots. The block
+  // size is a constant, so which pairs are "crossing" never depends on the thread count.
   double worst_ratio = 0.0;
   int64_t worst_pair = -1;
 #pragma omp parallel
   {
     double thread_worst_ratio = 0.0;
     int64_t thread_worst_pair = -1;
-#pragma omp for schedule(static)
-    for (int32_t i = 0; i < n; ++i) {
-      for (int64_t pair = list_.row_begin(i); pair < list_.row_begin(i + 1); ++pair) {
-        const int32_t j = list_.second(pair);
-        const Eigen::Vector3d separation = p.position[i] - p.position[j] - list_.shift(pair);
-        const double contact_distance = p.radius[i] + p.radius[j];
-        const double distance_sq = separation.squaredNorm();
-        if (distance_sq >= contact_distance * contact_distance) {
-          if (pair_touching_[pair]) {
-            pair_history_[pair] = ContactHistory{};
-            pair_touching_[pair] = 0;
+#pragma omp for schedule(dynamic, 1)
+    for (int32_t block = 0; block < block_count; ++block) {
+      const int32_t block_begin = block * kForceBlockSize;
+      const int32_t block_end = std::min(n, block_begin + kForceBlockSize);
+      for (int32_t i = block_begin; i < block_end; ++i) {
+        p.force[i].setZero();
+        p.torque[i].setZero();
+      }
+      for (int32_t i = block_begin; i < block_end; ++i) {
+        for (int64_t pair = list_.row_begin(i); pair < list_.row_begin(i + 1); ++pair) {
+          const int32_t j = list_.second(pair);
+          const Eigen::Vector3d separation = p.position[i] - p.position[j] - list_.shift(pair);
+          const double contact_distance = p.radius[i] + p.radius[j];
+          const double distance_sq = separation.squaredNorm();
+          if (distance_sq >= contact_distance * contact_distance) {
+            // Slots of non-touching pairs are never read (readers check the flag), so only
+            // the history needs clearing when a contact ends.
+            if (pair_touching_[pair]) {
+              pair_history_[pair] = ContactHistory{};
+              pair_touching_[pair] = 0;
+            }
+            continue;
           }
-          pair_force_[pair].setZero();
-          pair_torque_first_[pair].setZero();
-          pair_torque_second_[pair].setZero();
-          continue;
-        }
-        pair_touching_[pair] = 1;
-        const double distance = std::sqrt(distance_sq);
-        const Eigen::Vector3d normal = separation / distance;
-        const double overlap = contact_distance - distance;
-        const double lever_i = p.radius[i] - 0.5 * overlap;
-        const double lever_j = p.radius[j] - 0.5 * overlap;
-        const Eigen::Vector3d relative_velocity =
-            p.velocity[i] - p.velocity[j] -
-            (lever_i * p.angular_velocity[i] + lever_j * p.angular_velocity[j]).cross(normal);
-        const double effective_mass = 1.0 / (p.inverse_mass[i] + p.inverse_mass[j]);
-        const double effective_radius = p.radius[i] * p.radius[j] / contact_distance;
-        const PairParameters& params = pairs_.Get(p.material[i], p.material[j]);
-        const ContactResponse response = EvaluateContact(
-            params, true, normal, overlap, relative_velocity,
-            p.angular_velocity[i] - p.angular_velocity[j], effective_mass, effective_radius, dt,
-            pair_history_[pair]);
-        pair_force_[pair] = response.force;
-        // Torque about each centre from the force at the contact point, plus rolling.
-        const Eigen::Vector3d normal_cross_force = normal.cross(response.force);
-        pair_torque_first_[pair] = -lever_i * normal_cross_force + response.rolling_torque;
-        pair_torque_second_[pair] = -lever_j * normal_cross_force - response.rolling_torque;
-        const double ratio = overlap / std::min(p.radius[i], p.radius[j]);
-        if (ratio > thread_worst_ratio) {
-          thread_worst_ratio = ratio;
-          thread_worst_pair = pair;
+          pair_touching_[pair] = 1;
+          const double distance = std::sqrt(distance_sq);
+          const Eigen::Vector3d normal = separation * (1.0 / distance);
+          const double overlap = contact_distance - distance;
+          const double lever_i = p.radius[i] - 0.5 * overlap;
+          const double lever_j = p.radius[j] - 0.5 * overlap;
+          const Eigen::Vector3d relative_velocity =
+              p.velocity[i] - p.velocity[j] -
+              (lever_i * p.angular_velocity[i] + lever_j * p.angular_velocity[j]).cross(normal);
+          const double effective_mass = 1.0 / (p.inverse_mass[i] + p.inverse_mass[j]);
+          const double effective_radius = p.radius[i] * p.radius[j] / contact_distance;
+          const PairParameters& params = pairs_.Get(p.material[i], p.material[j]);
+          const ContactResponse response = EvaluateContact(
+              params, true, normal, overlap, relative_velocity,
+              p.angular_velocity[i] - p.angular_velocity[j], effective_mass, effective_radius,
+              dt, pair_history_[pair]);
+          pair_force_[pair] = response.force;
+          // Torque about each centre from the force at the contact point, plus rolling.
+          const Eigen::Vector3d normal_cross_force = normal.cross(response.force);
+          p.force[i] += response.force;
+          p.torque[i] += -lever_i * normal_cross_force + response.rolling_torque;
+          const Eigen::Vector3d torque_j = -lever_j * normal_cross_force - response.rolling_torque;
+          if (j < block_end) {
+            p.force[j] -= response.force;
+            p.torque[j] += torque_j;
+          } else {
+            pair_torque_second_[pair] = torque_j;
+          }
+          const double ratio = overlap / std::min(p.radius[i], p.radius[j]);
+          if (ratio > thread_worst_ratio) {
+            thread_worst_ratio = ratio;
+            thread_worst_pair = pair;
+          }
         }
       }
     }
@@ -260,22 +299,30 @@ void DemSystem::ComputeForces() {
     }
   }
 
+  // Phase 2, per particle: gravity, then the crossing contributions in pair order, then the
+  // block's own sum, then walls. A fixed association order, whatever the threads.
   const int wall_count = static_cast<int>(walls_.size());
   const bool planar = settings_.dimension == 2;
-#pragma omp parallel for schedule(static)
+  const double margin = settings_.max_distance_outside_domain > 0.0
+                            ? settings_.max_distance_outside_domain
+                            : (settings_.box.max - settings_.box.min).norm();
+  const Eigen::Vector3d outside_low = settings_.box.min - Eigen::Vector3d::Constant(margin);
+  const Eigen::Vector3d outside_high = settings_.box.max + Eigen::Vector3d::Constant(margin);
+  int32_t first_non_finite = n;
+  int32_t first_outside = n;
+#pragma omp parallel for schedule(static) reduction(min : first_non_finite, first_outside)
   for (int32_t i = 0; i < n; ++i) {
-    if (!particles_.is_free(i)) continue;
+    if (!p.is_free(i)) continue;
     Eigen::Vector3d force = p.mass[i] * settings_.gravity;
     Eigen::Vector3d torque = Eigen::Vector3d::Zero();
-    for (int64_t pair = list_.row_begin(i); pair < list_.row_begin(i + 1); ++pair) {
-      force += pair_force_[pair];
-      torque += pair_torque_first_[pair];
-    }
-    for (int64_t k = list_.transposed_begin(i); k < list_.transposed_begin(i + 1); ++k) {
-      const int64_t pair = list_.transposed_pair(k);
+    for (int64_t k = crossing_offsets_[i]; k < crossing_offsets_[i + 1]; ++k) {
+      const int64_t pair = crossing_pairs_[k];
+      if (!pair_touching_[pair]) continue;
       force -= pair_force_[pair];
       torque += pair_torque_second_[pair];
     }
+    force += p.force[i];
+    torque += p.torque[i];
     for (int w = 0; w < wall_count; ++w) {
       const size_t slot = static_cast<size_t>(i) * wall_count + w;
       const WallEntry& wall = walls_[w];
@@ -310,83 +357,83 @@ void DemSystem::ComputeForces() {
     }
     particles_.force[i] = force;
     particles_.torque[i] = torque;
+    if (closing_half_kick > 0.0) {
+      p.velocity[i] += closing_half_kick * p.inverse_mass[i] * force;
+      p.angular_velocity[i] += closing_half_kick * p.inverse_inertia[i] * torque;
+    }
+    if (!p.position[i].allFinite() || !p.velocity[i].allFinite() ||
+        !p.angular_velocity[i].allFinite()) {
+      first_non_finite = std::min(first_non_finite, i);
+    }
+    for (int axis = 0; axis < 3; ++axis) {
+      if (!settings_.box.periodic[axis] &&
+          (p.position[i][axis] < outside_low[axis] || p.position[i][axis] > outside_high[axis])) {
+        first_outside = std::min(first_outside, i);
+      }
+    }
   }
+  first_non_finite_ = first_non_finite;
+  first_outside_ = first_outside;
   worst_overlap_ratio_ = worst_ratio;
   worst_overlap_pair_ = worst_pair;
 }
 
-void DemSystem::Kick(double half_dt) {
-  const int32_t n = particles_.size();
-#pragma omp parallel for schedule(static)
-  for (int32_t i = 0; i < n; ++i) {
-    if (!particles_.is_free(i)) continue;
-    particles_.velocity[i] += half_dt * particles_.inverse_mass[i] * particles_.force[i];
-    particles_.angular_velocity[i] +=
-        half_dt * particles_.inverse_inertia[i] * particles_.torque[i];
-  }
-}
-
-void DemSystem::Drift() {
+bool DemSystem::AdvanceFreeParticles() {
   const int32_t n = particles_.size();
   const double dt = settings_.time_step;
-#pragma omp parallel for schedule(static)
-  for (int32_t i = 0; i < n; ++i) {
-    if (!particles_.is_free(i)) continue;
-    particles_.position[i] += dt * particles_.velocity[i];
-  }
-}
-
-void DemSystem::DampedUpdate() {
+  const double half_dt = 0.5 * dt;
   // Thesis eq. 2.13-2.14: v^{n+1/2} = [(1 - xi dt/2) v^{n-1/2} + dt f/m] / (1 + xi dt/2).
-  const double dt = settings_.time_step;
+  const bool damped = settings_.scheme == IntegratorScheme::kCenteredDamped;
   const double half_damping = 0.5 * settings_.global_damping * dt;
   const double keep = (1.0 - half_damping) / (1.0 + half_damping);
   const double gain = dt / (1.0 + half_damping);
-  const int32_t n = particles_.size();
-#pragma omp parallel for schedule(static)
+  Particles& p = particles_;
+  bool moved_far = false;
+#pragma omp parallel for schedule(static) reduction(|| : moved_far)
   for (int32_t i = 0; i < n; ++i) {
-    if (!particles_.is_free(i)) continue;
-    particles_.velocity[i] =
-        keep * particles_.velocity[i] + gain * particles_.inverse_mass[i] * particles_.force[i];
-    particles_.angular_velocity[i] = keep * particles_.angular_velocity[i] +
-                                     gain * particles_.inverse_inertia[i] * particles_.torque[i];
+    if (!p.is_free(i)) continue;
+    if (damped) {
+      p.velocity[i] = keep * p.velocity[i] + gain * p.inverse_mass[i] * p.force[i];
+      p.angular_velocity[i] =
+          keep * p.angular_velocity[i] + gain * p.inverse_inertia[i] * p.torque[i];
+    } else {
+      p.velocity[i] += half_dt * p.inverse_mass[i] * p.force[i];
+      p.angular_velocity[i] += half_dt * p.inverse_inertia[i] * p.torque[i];
+    }
+    p.position[i] += dt * p.velocity[i];  // eq. 2.15
+    moved_far = moved_far || list_.MovedTooFar(i, p.position[i]);
   }
+  return moved_far;
 }
 
 absl::Status DemSystem::Step(bool force_rebuild) {
   const double dt = settings_.time_step;
-  if (settings_.scheme == IntegratorScheme::kVelocityVerlet) {
-    Kick(0.5 * dt);
-    Drift();
-  } else {
-    DampedUpdate();
-    Drift();  // eq. 2.15-2.16
-  }
+  const bool moved_far = AdvanceFreeParticles();
   ++step_;
   time_ = static_cast<double>(step_) * dt;
   UpdateWalls();
-  ApplyPrescribedMotion();
-  if (force_rebuild || list_.NeedsRebuild(particles_.position)) Rebuild(nullptr);
-  ComputeForces();
-  if (settings_.scheme == IntegratorScheme::kVelocityVerlet) Kick(0.5 * dt);
+  const bool wall_moved_far = ApplyPrescribedMotion();
+  if (force_rebuild || moved_far || wall_moved_far) Rebuild(nullptr);
+  ComputeForces(settings_.scheme == IntegratorScheme::kVelocityVerlet ? 0.5 * dt : 0.0);
   return CheckGuards();
 }
 
 absl::Status DemSystem::CheckGuards() const {
   const Particles& p = particles_;
-  const Eigen::Vector3d low = settings_.box.min;
-  const Eigen::Vector3d high = settings_.box.max;
-  const double margin = settings_.max_distance_outside_domain > 0.0
-                            ? settings_.max_distance_outside_domain
-                            : (high - low).norm();
-  for (int32_t i = 0; i < p.size(); ++i) {
-    if (!p.is_free(i)) continue;
-    if (!p.position[i].allFinite() || !p.velocity[i].allFinite() ||
-        !p.angular_velocity[i].allFinite()) {
-      return absl::InternalError(absl::StrCat("step ", step_, ": particle id ", p.id[i],
-                                              " has a non-finite position, velocity or angular "
-                                              "velocity"));
-    }
+  const int32_t n = p.size();
+  if (first_non_finite_ < n && first_non_finite_ <= first_outside_) {
+    return absl::InternalError(absl::StrCat("step ", step_, ": particle id ",
+                                            p.id[first_non_finite_],
+                                            " has a non-finite position, velocity or angular "
+                                            "velocity"));
+  }
+  if (first_outside_ < n) {
+    const int32_t i = first_outside_;
+    const Eigen::Vector3d low = settings_.box.min;
+    const Eigen::Vector3d high = settings_.box.max;
+    const double margin = settings_.max_distance_outside_domain > 0.0
+                              ? settings_.max_distance_outside_domain
+                              : (high - low).norm();
     for (int axis = 0; axis < 3; ++axis) {
       if (settings_.box.periodic[axis]) continue;
       if (p.position[i][axis] < low[axis] - margin || p.position[i][axis] > high[axis] + margin) {

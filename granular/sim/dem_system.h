@@ -1,9 +1,9 @@
 // dem_system.h -- the DEM stepping loop for spheres (3D) and disks (2D): neighbour lists,
 // pair and wall contacts, integration, guards. SI units.
 //
-// Determinism: pair forces are computed once per pair into per-pair slots (in parallel), then
-// each particle gathers its pair slots in list order (in parallel). No floating-point sum ever
-// depends on the thread count, so 1, 2 or 4 threads give the same bits.
+// Determinism: each pair's force is computed once; forces are summed in an order fixed by the
+// neighbour list and a constant block size (ComputeForces), never by the thread count, so 1, 2
+// or 4 threads give the same bits.
 #ifndef GRANULAR_SIM_DEM_SYSTEM_H_
 #define GRANULAR_SIM_DEM_SYSTEM_H_
 
@@ -46,8 +46,8 @@ class PairTable {
   explicit PairTable(int material_count = 0)
       : material_count_(material_count), table_(material_count * material_count) {}
   void Set(int a, int b, const PairParameters& params) {
-    table_[a * material_count_ + b] = params;
-    table_[b * material_count_ + a] = params;
+    table_[a * material_count_ + b] = params.WithCachedDamping();
+    table_[b * material_count_ + a] = params.WithCachedDamping();
   }
   const PairParameters& Get(int a, int b) const { return table_[a * material_count_ + b]; }
   int material_count() const { return material_count_; }
@@ -79,6 +79,10 @@ struct SystemState {
 
 class DemSystem {
  public:
+  // Rows of the force loop are processed in blocks of this many particles (see ComputeForces);
+  // a constant, so the floating-point association order never depends on the thread count.
+  static constexpr int32_t kForceBlockSize = 2048;
+
   DemSystem(const SystemSettings& settings, Particles particles, std::vector<WallEntry> walls,
             PairTable pairs);
 
@@ -117,13 +121,17 @@ class DemSystem {
   Eigen::Vector3d WallForce(int w) const;
 
  private:
-  void ApplyPrescribedMotion();
+  // Moves fixed particles along their walls' prescribed motion; true if one moved more than
+  // half the skin since the last neighbour-list build.
+  bool ApplyPrescribedMotion();
   void Rebuild(const absl::flat_hash_map<std::pair<int64_t, int64_t>, ContactHistory>*
                    saved_histories);
-  void ComputeForces();
-  void Kick(double half_dt);
-  void Drift();
-  void DampedUpdate();
+  // Evaluates all forces; with `closing_half_kick` > 0 also applies velocity Verlet's closing
+  // half kick in the same pass and records the first particle breaking a guard.
+  void ComputeForces(double closing_half_kick);
+  // Opening half kick (or the damped update, eq. 2.13-2.14) and drift (eq. 2.15) in one pass;
+  // true if a particle moved more than half the skin since the last build.
+  bool AdvanceFreeParticles();
   void UpdateWalls();
   absl::Status CheckGuards() const;
   absl::flat_hash_map<std::pair<int64_t, int64_t>, ContactHistory> CollectPairHistories() const;
@@ -137,9 +145,12 @@ class DemSystem {
 
   // Per-pair slots (see the determinism note above).
   std::vector<ContactHistory> pair_history_;
-  std::vector<Eigen::Vector3d> pair_force_;          // on first member
-  std::vector<Eigen::Vector3d> pair_torque_first_;
-  std::vector<Eigen::Vector3d> pair_torque_second_;
+  std::vector<Eigen::Vector3d> pair_force_;          // on first member (touching pairs)
+  std::vector<Eigen::Vector3d> pair_torque_second_;  // crossing pairs only (ComputeForces)
+  // Pairs whose first member lies in an earlier force block than the second, grouped by the
+  // second member in increasing pair order (CSR), built with the neighbour list.
+  std::vector<int64_t> crossing_offsets_;
+  std::vector<int64_t> crossing_pairs_;
   std::vector<uint8_t> pair_touching_;
   // Particle-wall contacts, dense: index i * walls + w.
   std::vector<ContactHistory> wall_history_;
@@ -151,6 +162,9 @@ class DemSystem {
   // Largest overlap / min radius seen in the last force evaluation, and where.
   double worst_overlap_ratio_ = 0.0;
   int64_t worst_overlap_pair_ = -1;
+  // Lowest index of a free particle with a non-finite state / outside the domain, or n.
+  int32_t first_non_finite_ = INT32_MAX;
+  int32_t first_outside_ = INT32_MAX;
 };
 
 }  // namespace granular
