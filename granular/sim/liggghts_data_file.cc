@@ -2,6 +2,7 @@
 
 #include <fstream>
 #include <sstream>
+#include <unordered_map>
 
 #include "absl/strings/str_cat.h"
 
@@ -15,6 +16,8 @@ absl::StatusOr<DataFile> ReadLiggghtsDataFile(const std::string& path) {
   std::string line;
   int line_number = 0;
   bool in_atoms = false;
+  bool in_velocities = false;
+  std::unordered_map<int64_t, size_t> index_of_id;
   while (std::getline(file, line)) {
     ++line_number;
     const size_t comment = line.find('#');
@@ -43,7 +46,26 @@ absl::StatusOr<DataFile> ReadLiggghtsDataFile(const std::string& path) {
       }
       continue;
     }
-    if (line.rfind("Velocities", 0) == 0) break;
+    if (line.rfind("Velocities", 0) == 0) {
+      in_velocities = true;
+      continue;
+    }
+    if (in_velocities) {
+      int64_t id;
+      Eigen::Vector3d v, w;
+      if (!(fields >> id >> v.x() >> v.y() >> v.z() >> w.x() >> w.y() >> w.z())) {
+        return absl::InvalidArgumentError(absl::StrCat(
+            path, ":", line_number, ": expected 'id vx vy vz wx wy wz', got '", line, "'"));
+      }
+      const auto it = index_of_id.find(id);
+      if (it == index_of_id.end()) {
+        return absl::InvalidArgumentError(
+            absl::StrCat(path, ":", line_number, ": velocity for unknown atom id ", id));
+      }
+      data.atoms[it->second].velocity = v;
+      data.atoms[it->second].angular_velocity = w;
+      continue;
+    }
     DataFileAtom atom;
     if (!(fields >> atom.id >> atom.type >> atom.diameter >> atom.density >> atom.position.x() >>
           atom.position.y() >> atom.position.z())) {
@@ -54,6 +76,7 @@ absl::StatusOr<DataFile> ReadLiggghtsDataFile(const std::string& path) {
       return absl::InvalidArgumentError(absl::StrCat(path, ":", line_number,
                                                      ": diameter and density must be > 0"));
     }
+    index_of_id[atom.id] = data.atoms.size();
     data.atoms.push_back(atom);
   }
   if (declared_atoms >= 0 && declared_atoms != static_cast<int64_t>(data.atoms.size())) {

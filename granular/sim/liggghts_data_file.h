@@ -18,6 +18,9 @@ struct DataFileAtom {
   double diameter;  // [m]
   double density;   // [kg/m^3]
   Eigen::Vector3d position;  // [m]
+  // From the optional Velocities section (id vx vy vz wx wy wz); zero when absent.
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();          // [m/s]
+  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();  // [rad/s]
 };
 
 struct DataFile {
