@@ -38,3 +38,17 @@ sh_test(
         "//studies/appC_calibration:column_collapse",
     ],
 )
+
+sh_test(
+    name = "sigkill_restart_test",
+    size = "medium",
+    srcs = ["sigkill_restart_test.sh"],
+    args = [
+        "$(rootpath //studies/appC_calibration:column_collapse)",
+        "$(rootpath configs/tiny_collapse.pbtxt)",
+    ],
+    data = [
+        "configs/tiny_collapse.pbtxt",
+        "//studies/appC_calibration:column_collapse",
+    ],
+)
