@@ -9,6 +9,8 @@ PROTOS = [
     "output",
     "study",
     "golden",
+    "shapes",
+    "sim2real",
 ]
 
 proto_library(

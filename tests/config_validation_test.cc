@@ -93,3 +93,75 @@ TEST(ConfigValidationTest, EmptyDomain) {
 
 }  // namespace
 }  // namespace granular
+
+namespace granular {
+namespace {
+
+// Level-set shapes (proto/shapes.proto): the fixture's free beads replaced by LS superellipsoids.
+proto::Study WithShapes() {
+  proto::Study study = Valid();
+  proto::Shape* shape = study.add_shapes();
+  shape->set_name("grain");
+  shape->mutable_superellipsoid()->mutable_half_extents_m()->set_x(0.55e-3);
+  shape->mutable_superellipsoid()->mutable_half_extents_m()->set_y(0.45e-3);
+  shape->mutable_superellipsoid()->mutable_half_extents_m()->set_z(0.4e-3);
+  shape->mutable_superellipsoid()->set_epsilon_e(0.7);
+  shape->mutable_superellipsoid()->set_epsilon_n(0.7);
+  shape->set_grid_spacing_m(0.1e-3);
+  shape->set_surface_nodes(60);
+  study.mutable_particles(0)->set_shape("grain");
+  study.mutable_particles(0)->mutable_lattice()->set_spacing_in_max_diameters(1.2);
+  return study;
+}
+
+TEST(ConfigValidationTest, LevelSetShapesBuildAndStep) {
+  const proto::Study study = WithShapes();
+  ASSERT_TRUE(ValidateStudy(study).ok()) << ValidateStudy(study);
+  auto built = BuildSystem(study, "tests/configs", 1);
+  ASSERT_TRUE(built.ok()) << built.status();
+  DemSystem& system = *built->system;
+  EXPECT_TRUE(system.has_level_set_bodies());
+  ASSERT_EQ(system.shapes()->size(), 1u);
+  system.Initialize();
+  for (int step = 0; step < 20; ++step) ASSERT_TRUE(system.Step().ok());
+  const Snapshot snapshot = system.MakeSnapshot(false);
+  int level_set_bodies = 0;
+  for (int32_t shape_id : snapshot.particles.shape_ids) level_set_bodies += shape_id == 0;
+  EXPECT_EQ(level_set_bodies, 80);  // the lattice's max_count
+}
+
+TEST(ConfigValidationTest, UnknownShape) {
+  proto::Study study = WithShapes();
+  study.mutable_particles(0)->set_shape("pebble");
+  ExpectRejected(study, "particles[0].shape", "pebble");
+}
+
+TEST(ConfigValidationTest, ShapeGridSpacing) {
+  proto::Study study = WithShapes();
+  study.mutable_shapes(0)->set_grid_spacing_m(-1e-4);
+  ExpectRejected(study, "shapes[0].grid_spacing_m", "-0.0001");
+}
+
+TEST(ConfigValidationTest, ShapeDimension) {
+  proto::Study study = WithShapes();
+  study.mutable_shapes(0)->mutable_disk()->set_radius_m(1e-3);
+  ExpectRejected(study, "shapes[0]", "2D shape in a 3D study");
+}
+
+TEST(ConfigValidationTest, LevelSetLatticeTooTight) {
+  proto::Study study = WithShapes();
+  study.mutable_particles(0)->mutable_lattice()->set_spacing_in_max_diameters(1.0);
+  study.mutable_particles(0)->mutable_sizes()->set_max_diameter_m(1.0e-3);
+  study.mutable_particles(0)->mutable_sizes()->set_min_diameter_m(0.9e-3);
+  study.mutable_particles(0)->mutable_sizes()->set_mean_diameter_m(0.95e-3);
+  ExpectRejected(study, "particles[0].lattice", "bounding radius");
+}
+
+TEST(ConfigValidationTest, AreaWeightedNeedsReferenceArea) {
+  proto::Study study = WithShapes();
+  study.mutable_level_set_contact()->set_rule(proto::LevelSetContact::AREA_WEIGHTED);
+  ExpectRejected(study, "level_set_contact.reference_area_m2", "got 0");
+}
+
+}  // namespace
+}  // namespace granular

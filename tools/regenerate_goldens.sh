@@ -8,3 +8,8 @@ bazel build //studies/...
   --output_dir=out/goldens \
   --tolerances=studies/appC_calibration/golden/column_collapse_ci.tolerances.pbtxt \
   --write_golden="$PWD/studies/appC_calibration/golden/column_collapse_ci.golden.pbtxt"
+./bazel-bin/studies/ch3_rotating_drum/rotating_drum \
+  --config=studies/ch3_rotating_drum/configs/drum_periodic_w33.69_ci.pbtxt \
+  --output_dir=out/goldens --threads=1 \
+  --tolerances=studies/ch3_rotating_drum/golden/drum_periodic_w33.69_ci.tolerances.pbtxt \
+  --write_golden="$PWD/studies/ch3_rotating_drum/golden/drum_periodic_w33.69_ci.golden.pbtxt"

@@ -42,3 +42,19 @@ cc_test(
         "@system_libs//:gtest_main",
     ],
 )
+
+cc_library(
+    name = "chi_squared",
+    srcs = ["chi_squared.cc"],
+    hdrs = ["chi_squared.h"],
+)
+
+cc_test(
+    name = "chi_squared_test",
+    size = "small",
+    srcs = ["chi_squared_test.cc"],
+    deps = [
+        ":chi_squared",
+        "@system_libs//:gtest_main",
+    ],
+)

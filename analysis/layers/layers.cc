@@ -246,10 +246,12 @@ absl::StatusOr<MisalignmentLayers> DetectMisalignmentLayers(const DepthProfile& 
   double best_sse = std::numeric_limits<double>::infinity();
   int best[3] = {-1, -1, -1};
   for (int i1 = m; i1 <= n - 3 * m; ++i1) {
+    // Layer 1 is fitted subject to slope <= 0: when the free line rises, the constrained
+    // optimum is the constant (the decrease is absent or unresolved; see the header).
     const SegmentFitter::Line first = fitter.Linear(0, i1);
-    if (first.slope > 0.0) continue;
+    const double first_sse = first.slope > 0.0 ? fitter.Constant(0, i1).sse : first.sse;
     for (int i2 = i1 + m; i2 <= n - 2 * m; ++i2) {
-      const double sse12 = first.sse + fitter.Constant(i1, i2).sse;
+      const double sse12 = first_sse + fitter.Constant(i1, i2).sse;
       if (sse12 >= best_sse) continue;
       for (int i3 = i2 + m; i3 <= n - m; ++i3) {
         const SegmentFitter::Line third = fitter.Linear(i2, i3);
@@ -301,10 +303,22 @@ absl::StatusOr<MisalignmentLayers> DetectMisalignmentLayers(const DepthProfile& 
           design(i, 2) = std::clamp(z[i], k2, k3) - k2;
           design(i, 3) = std::max(z[i] - k3, 0.0);
         }
-        const double sse = ResidualOfLinearModel(design, y, coefficients);
-        if (sse >= best_fine || coefficients[1] > 0.0 || coefficients[2] < 0.0) continue;
+        double sse = ResidualOfLinearModel(design, y, coefficients);
+        double z_1 = k1;
+        if (coefficients[1] > 0.0) {
+          // a1 <= 0 active: refit with a1 = 0. Layer 1 then has no decrease and z_1 is the
+          // shallowest sample (the collisional layer is not resolved by the profile).
+          Eigen::MatrixXd reduced(n, 3);
+          reduced << design.col(0), design.col(2), design.col(3);
+          Eigen::VectorXd reduced_coefficients;
+          sse = ResidualOfLinearModel(reduced, y, reduced_coefficients);
+          coefficients = Eigen::Vector4d(reduced_coefficients[0], 0.0, reduced_coefficients[1],
+                                         reduced_coefficients[2]);
+          z_1 = z.front();
+        }
+        if (sse >= best_fine || coefficients[2] < 0.0) continue;
         best_fine = sse;
-        layers.z_1 = k1;
+        layers.z_1 = z_1;
         layers.z_2 = k2;
         layers.z_3 = k3;
         layers.plateau_misalignment = coefficients[0];

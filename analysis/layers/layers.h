@@ -14,7 +14,10 @@
 //   sample indices i1 < i2 < i3 (each segment >= min_points_per_segment), minimising the total
 //   squared residual subject to the thesis' shape: slope <= 0 in layer 1 (δθ decreases, the
 //   collisional layer), constant in layer 2 (the dense-flow plateau, δθ ≈ 10°), slope >= 0 in
-//   layer 3 (creep), anything in layer 4 (slow relaxation). Each breakpoint z_k is where the two
+//   layer 3 (creep), anything in layer 4 (slow relaxation). The layer-1 constraint is a
+//   constraint, not a filter: where δθ does not fall near the surface (a collisional layer
+//   thinner than the profile resolves, as in small drums), layer 1 fits as a constant, merges
+//   with the plateau, and z_1 is reported at the shallowest sample with decrease_slope = 0. Each breakpoint z_k is where the two
 //   adjacent fitted lines intersect, clamped to the gap between the last sample of one segment
 //   and the first of the next (so it is exact for a continuous piecewise-linear profile).
 //   z_1: end of the decrease (expect I(z_1) ≈ 0.1); z_2: end of the plateau (expect z_2 = z_th);

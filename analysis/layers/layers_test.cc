@@ -1,5 +1,6 @@
 #include "analysis/layers/layers.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "granular/common/rng.h"
@@ -92,6 +93,30 @@ TEST(LayersTest, NoisyProfilesGiveBreakpointsWithinOneAndAHalfDiameters) {
                 3.0 * summary.velocity.decay_length_error);
     EXPECT_NEAR(*summary.inertial_number_at_z1, 0.1, 0.1 * (std::exp(1.5 / 2.5) - 1.0));
   }
+}
+
+// A drum too small to resolve the collisional layer: δθ rises slightly from the surface into
+// a plateau, then climbs. Layer 1 has no admissible decrease, so it fits as a constant and z_1
+// sits at the shallowest sample; z_2, z_3 are still found.
+TEST(LayersTest, UnresolvedCollisionalLayerPutsZ1AtTheSurface) {
+  DepthProfile profile;
+  for (int k = 2; k <= 21; ++k) {
+    const double z = k;
+    double value = 3.0 + 0.1 * (z - 2.0);                   // slight rise near the surface
+    if (z > 5.0) value = 3.3;                               // plateau
+    if (z > 10.0) value = 3.3 + 2.0 * (std::min(z, 14.0) - 10.0);  // creep rise to z_3 = 14
+    if (z > 14.0) value = 11.3 - 0.1 * (z - 14.0);          // relaxation
+    profile.depth.push_back(z);
+    profile.value.push_back(value);
+  }
+  absl::StatusOr<MisalignmentLayers> layers = DetectMisalignmentLayers(profile);
+  ASSERT_TRUE(layers.ok()) << layers.status();
+  EXPECT_EQ(layers->z_1, 2.0);
+  EXPECT_EQ(layers->decrease_slope, 0.0);
+  // Knots of a continuous piecewise-linear profile are exact up to the refinement grid; the
+  // surface rise (0.3° over 3 samples) is absorbed by the plateau, which moves z_2 by < 1 sample.
+  EXPECT_NEAR(layers->z_2, 10.0, 1.0);
+  EXPECT_NEAR(layers->z_3, 14.0, 0.5);
 }
 
 TEST(LayersTest, MalformedOrFeatureLessProfilesAreErrors) {

@@ -46,3 +46,27 @@ cc_test(
         "@system_libs//:gtest_main",
     ],
 )
+
+cc_library(
+    name = "drum_surface",
+    srcs = ["drum_surface.cc"],
+    hdrs = ["drum_surface.h"],
+    deps = [
+        "//analysis/fit:least_squares",
+        "//analysis/region",
+        "//granular/io:snapshot",
+        "@system_libs//:absl",
+        "@system_libs//:eigen",
+    ],
+)
+
+cc_test(
+    name = "drum_surface_test",
+    size = "small",
+    srcs = ["drum_surface_test.cc"],
+    deps = [
+        ":drum_surface",
+        "//granular/common:constants",
+        "@system_libs//:gtest_main",
+    ],
+)

@@ -7,17 +7,35 @@ cc_library(
 )
 
 cc_library(
+    name = "level_set_contacts",
+    srcs = ["level_set_contacts.cc"],
+    hdrs = ["level_set_contacts.h"],
+    deps = [
+        "//granular/boundary:wall",
+        "//granular/common:check",
+        "//granular/contact:hooke_contact",
+        "//granular/contact:level_set_contact",
+        "//granular/contact:pair_parameters",
+        "//granular/geometry:level_set_shape",
+        "@system_libs//:eigen",
+    ],
+)
+
+cc_library(
     name = "dem_system",
     srcs = ["dem_system.cc"],
     hdrs = ["dem_system.h"],
     copts = ["-fopenmp"],
     deps = [
+        ":level_set_contacts",
         ":particles",
         "//granular/boundary:wall",
         "//granular/common:check",
         "//granular/contact:hooke_contact",
         "//granular/contact:pair_parameters",
         "//granular/contact:rolling_resistance",
+        "//granular/geometry:level_set_shape",
+        "//granular/integrate:rigid_body",
         "//granular/io:snapshot",
         "//granular/neighbor:periodic_box",
         "//granular/neighbor:verlet_list",
@@ -50,10 +68,30 @@ cc_library(
 )
 
 cc_library(
+    name = "build_shapes",
+    srcs = ["build_shapes.cc"],
+    hdrs = ["build_shapes.h"],
+    deps = [
+        ":dem_system",
+        ":particles",
+        "//granular/common:constants",
+        "//granular/common:rng",
+        "//granular/common:status_macros",
+        "//granular/geometry:level_set_shape",
+        "//granular/geometry:shape_library",
+        "//granular/geometry:shape_sources",
+        "//proto:granular_cc_proto",
+        "@system_libs//:absl",
+        "@system_libs//:eigen",
+    ],
+)
+
+cc_library(
     name = "build_system",
     srcs = ["build_system.cc"],
     hdrs = ["build_system.h"],
     deps = [
+        ":build_shapes",
         ":dem_system",
         ":liggghts_data_file",
         ":study_config",
@@ -89,5 +127,16 @@ cc_library(
         "//proto:granular_cc_proto",
         "@system_libs//:absl",
         "@system_libs//:protobuf",
+    ],
+)
+
+cc_test(
+    name = "build_system_test",
+    size = "small",
+    srcs = ["build_system_test.cc"],
+    deps = [
+        ":build_system",
+        ":study_config",
+        "@system_libs//:gtest_main",
     ],
 )

@@ -10,6 +10,7 @@
 #include "granular/common/rng.h"
 #include "granular/common/status_macros.h"
 #include "granular/contact/hooke_contact.h"
+#include "granular/sim/build_shapes.h"
 #include "granular/sim/liggghts_data_file.h"
 #include "granular/sim/study_config.h"
 
@@ -64,6 +65,29 @@ class OverlapGrid {
   std::unordered_map<uint64_t, std::vector<std::pair<Eigen::Vector3d, double>>> cells_;
 };
 
+// Distance test against a CylinderClip: true when a sphere of `radius` at `x` lies wholly inside
+// (always true when the clip is unset, radius 0).
+class CylinderInterior {
+ public:
+  explicit CylinderInterior(const proto::CylinderClip& clip)
+      : active_(clip.radius_m() > 0.0),
+        point_(ToEigen(clip.axis_point_m())),
+        axis_(active_ ? ToEigen(clip.axis()).normalized() : Eigen::Vector3d::UnitZ()),
+        radius_(clip.radius_m()) {}
+  bool active() const { return active_; }
+  bool Contains(const Eigen::Vector3d& x, double radius) const {
+    if (!active_) return true;
+    const Eigen::Vector3d offset = x - point_;
+    const double axial = offset.dot(axis_);
+    return (offset - axial * axis_).norm() + radius <= radius_;
+  }
+
+ private:
+  bool active_;
+  Eigen::Vector3d point_, axis_;
+  double radius_;
+};
+
 double DrawDiameter(const proto::SizeDistribution& sizes, Rng& rng) {
   if (sizes.standard_deviation_m() == 0.0) return sizes.mean_diameter_m();
   return rng.TruncatedNormal(sizes.mean_diameter_m(), sizes.standard_deviation_m(),
@@ -88,14 +112,19 @@ absl::Status AddLattice(const proto::ParticleSource& source, int32_t material, d
         "particles lattice box (", high.x() - low.x(), " x ", high.y() - low.y(), " x ",
         high.z() - low.z(), " m) holds no lattice site at spacing ", spacing, " m"));
   }
+  const CylinderInterior interior(lattice.inside_cylinder());
   int64_t placed = 0;
   for (int k = 0; k < counts[2]; ++k)
     for (int j = 0; j < counts[1]; ++j)
       for (int i = 0; i < counts[0]; ++i) {
         if (lattice.max_count() > 0 && placed >= lattice.max_count()) return absl::OkStatus();
+        Eigen::Vector3d x = low + spacing * Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5);
+        if (dimension == 2) x.z() = 0.0;
+        // The whole jitter cell must fit, so the site test needs no random draw and the stream
+        // of draws for the kept sites does not depend on the clip.
+        if (!interior.Contains(x, 0.5 * spacing)) continue;
         const double diameter = DrawDiameter(source.sizes(), rng);
         const double play = 0.5 * (spacing - diameter) * lattice.jitter_fraction();
-        Eigen::Vector3d x = low + spacing * Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5);
         x.x() += rng.Uniform(-play, play);
         x.y() += rng.Uniform(-play, play);
         x.z() = dimension == 2 ? 0.0 : x.z() + rng.Uniform(-play, play);
@@ -165,6 +194,21 @@ absl::Status AddGluedLayer(const proto::ParticleSource& source, const proto::Wal
                             Eigen::Vector3d(-outward));
     };
   }
+  const CylinderInterior interior(source.glued_layer().inside_cylinder());
+  if (interior.active()) {
+    // Area inside the clip, estimated from a fixed number of surface samples drawn on their own
+    // stream (so the deposition draws below do not depend on the estimate).
+    constexpr int kAreaSamples = 20000;
+    Rng area_rng = rng.Fork(0xA5EA);
+    std::swap(rng, area_rng);
+    int inside = 0;
+    for (int k = 0; k < kAreaSamples; ++k) {
+      const auto [surface_point, normal] = sample();
+      if (interior.Contains(surface_point, 0.0)) ++inside;
+    }
+    std::swap(rng, area_rng);
+    area *= static_cast<double>(inside) / kAreaSamples;
+  }
   const int64_t target =
       static_cast<int64_t>(source.glued_layer().coverage() * area / (kPi * mean_radius * mean_radius));
   // Deposition slows near jamming; the attempt bound keeps set-up time predictable.
@@ -175,6 +219,7 @@ absl::Status AddGluedLayer(const proto::ParticleSource& source, const proto::Wal
     const double radius = 0.5 * DrawDiameter(source.sizes(), rng);
     const auto [surface_point, normal] = sample();
     const Eigen::Vector3d x = surface_point + radius * normal;
+    if (!interior.Contains(x, 0.0)) continue;
     if (grid.Overlaps(x, radius)) continue;
     grid.Insert(x, radius);
     particles.Add(next_id++, x, radius, masses.Mass(density, radius), masses.InertiaFactor(),
@@ -228,6 +273,10 @@ absl::StatusOr<BuiltSystem> BuildSystem(const proto::Study& study, const std::st
   const MassModel masses{dimension, law.has_cylinder_2d() ? disk_length : mean_diameter};
   const double mean_mass = masses.Mass(reference_density, 0.5 * mean_diameter);
 
+  // Level-set shapes, built once and shared by every particle of a shape (build_shapes.h).
+  ASSIGN_OR_RETURN(ShapeTable shapes, BuildShapeTable(study));
+  const std::map<std::string, int32_t> shape_index = ShapeIndex(study);
+
   Particles particles;
   int64_t next_id = 1;
   const Rng root_rng(study.seed());
@@ -238,6 +287,13 @@ absl::StatusOr<BuiltSystem> BuildSystem(const proto::Study& study, const std::st
     Rng rng = root_rng.Fork(static_cast<uint64_t>(s) + 1);
     switch (source.placement_case()) {
       case proto::ParticleSource::kLattice:
+        if (!source.shape().empty()) {
+          const int32_t k = shape_index.at(source.shape());
+          RETURN_IF_ERROR(AddLevelSetLattice(source, absl::StrCat("particles[", s, "]"), k,
+                                             (*shapes)[k], material, density,
+                                             masses.disk_length, rng, next_id, particles));
+          break;
+        }
         RETURN_IF_ERROR(
             AddLattice(source, material, density, masses, dimension, rng, next_id, particles));
         break;
@@ -254,6 +310,13 @@ absl::StatusOr<BuiltSystem> BuildSystem(const proto::Study& study, const std::st
           if (dimension == 2) x.z() = 0.0;
           particles.Add(next_id++, x, radius, masses.Mass(atom.density, radius),
                         masses.InertiaFactor(), material, Particles::kFree);
+          particles.velocity.back() = atom.velocity;
+          particles.angular_velocity.back() = atom.angular_velocity;
+          if (dimension == 2) {
+            particles.velocity.back().z() = 0.0;
+            particles.angular_velocity.back().x() = 0.0;
+            particles.angular_velocity.back().y() = 0.0;
+          }
         }
         break;
       case proto::ParticleSource::PLACEMENT_NOT_SET:
@@ -380,6 +443,7 @@ absl::StatusOr<BuiltSystem> BuildSystem(const proto::Study& study, const std::st
                                       : 0.2;
   settings.max_distance_outside_domain = study.guards().max_distance_outside_domain_m();
   settings.threads = threads_override > 0 ? threads_override : integrator.threads();
+  settings.level_set_contact = LevelSetContactFromStudy(study);
 
   std::vector<WallEntry> walls;
   for (int w = 0; w < study.walls_size(); ++w) {
@@ -421,7 +485,7 @@ absl::StatusOr<BuiltSystem> BuildSystem(const proto::Study& study, const std::st
     if (particles.is_free(i)) ++built.info.free_particles; else ++built.info.fixed_particles;
   }
   built.system = std::make_unique<DemSystem>(settings, std::move(particles), std::move(walls),
-                                             std::move(pairs));
+                                             std::move(pairs), std::move(shapes));
   return built;
 }
 

@@ -11,6 +11,22 @@ namespace {
 
 constexpr char kMagic[8] = {'G', 'R', 'N', 'C', 'K', 'P', 'T', '1'};
 
+void PutRecordLists(const std::vector<std::vector<LevelSetContactRecord>>& lists,
+                    ByteWriter& out) {
+  out.Put<uint64_t>(lists.size());
+  for (const auto& list : lists) out.PutVector(list);
+}
+
+bool GetRecordLists(ByteReader& in, std::vector<std::vector<LevelSetContactRecord>>& lists) {
+  uint64_t count = 0;
+  if (!in.Get(count)) return false;
+  lists.assign(count, {});
+  for (auto& list : lists) {
+    if (!in.GetVector(list)) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 void PutSystemState(const SystemState& state, ByteWriter& out) {
@@ -33,11 +49,24 @@ void PutSystemState(const SystemState& state, ByteWriter& out) {
   out.PutVector(state.wall_active);
   out.PutVector(state.pair_histories);
   out.PutVector(state.wall_histories);
+  out.PutVector(p.shape);
+  out.PutVector(p.orientation);
+  out.PutVector(p.inverse_principal_inertia);
+  out.PutVector(p.angular_momentum);
+  std::vector<std::pair<int64_t, int64_t>> record_keys;
+  std::vector<std::vector<LevelSetContactRecord>> record_lists;
+  for (const auto& [key, list] : state.level_set_pair_records) {
+    record_keys.push_back(key);
+    record_lists.push_back(list);
+  }
+  out.PutVector(record_keys);
+  PutRecordLists(record_lists, out);
+  PutRecordLists(state.level_set_wall_records, out);
 }
 
 bool GetSystemState(ByteReader& in, SystemState& state) {
   Particles& p = state.particles;
-  return in.Get(state.step) && in.Get(state.time) && in.GetVector(p.id) &&
+  const bool ok = in.Get(state.step) && in.Get(state.time) && in.GetVector(p.id) &&
          in.GetVector(p.position) && in.GetVector(p.velocity) &&
          in.GetVector(p.angular_velocity) && in.GetVector(p.force) && in.GetVector(p.torque) &&
          in.GetVector(p.radius) && in.GetVector(p.mass) && in.GetVector(p.inverse_mass) &&
@@ -45,6 +74,20 @@ bool GetSystemState(ByteReader& in, SystemState& state) {
          in.GetVector(p.motion_group) && in.GetVector(p.reference_position) &&
          in.GetVector(state.wall_active) && in.GetVector(state.pair_histories) &&
          in.GetVector(state.wall_histories);
+  std::vector<std::pair<int64_t, int64_t>> record_keys;
+  std::vector<std::vector<LevelSetContactRecord>> record_lists;
+  if (!ok || !in.GetVector(p.shape) || !in.GetVector(p.orientation) ||
+      !in.GetVector(p.inverse_principal_inertia) || !in.GetVector(p.angular_momentum) ||
+      !in.GetVector(record_keys) || !GetRecordLists(in, record_lists) ||
+      record_keys.size() != record_lists.size() ||
+      !GetRecordLists(in, state.level_set_wall_records)) {
+    return false;
+  }
+  state.level_set_pair_records.clear();
+  for (size_t k = 0; k < record_keys.size(); ++k) {
+    state.level_set_pair_records.emplace_back(record_keys[k], std::move(record_lists[k]));
+  }
+  return true;
 }
 
 void PutSnapshot(const Snapshot& s, ByteWriter& out) {

@@ -7,6 +7,7 @@
 #include "absl/strings/str_cat.h"
 #include "granular/common/check.h"
 #include "granular/contact/rolling_resistance.h"
+#include "granular/integrate/rigid_body.h"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -42,22 +43,62 @@ struct ContactResponse {
 }  // namespace
 
 DemSystem::DemSystem(const SystemSettings& settings, Particles particles,
-                     std::vector<WallEntry> walls, PairTable pairs)
+                     std::vector<WallEntry> walls, PairTable pairs, ShapeTable shapes)
     : settings_(settings),
       particles_(std::move(particles)),
       walls_(std::move(walls)),
-      pairs_(std::move(pairs)) {
+      pairs_(std::move(pairs)),
+      shapes_(std::move(shapes)) {
 #ifdef _OPENMP
   if (settings_.threads > 0) omp_set_num_threads(settings_.threads);
 #endif
   wall_history_.assign(static_cast<size_t>(particles_.size()) * walls_.size(), ContactHistory{});
   wall_force_.assign(wall_history_.size(), Eigen::Vector3d::Zero());
+  const int shape_count = shapes_ ? static_cast<int>(shapes_->size()) : 0;
+  for (int32_t i = 0; i < particles_.size(); ++i) {
+    const int32_t shape = particles_.shape[i];
+    if (shape == Particles::kSphere) continue;
+    if (shape < 0 || shape >= shape_count) {
+      internal::CheckFailed(__FILE__, __LINE__, "shape index in the shape table",
+                            absl::StrCat("particle id ", particles_.id[i], ": shape ", shape)
+                                .c_str());
+    }
+    GRANULAR_CHECK((*shapes_)[shape].dimension == settings_.dimension,
+                   "a level-set shape has another dimension than the system");
+    GRANULAR_CHECK(particles_.is_free(i) || particles_.motion_group[i] == Particles::kStaticGroup,
+                   "level-set bodies cannot follow a wall's prescribed motion");
+    has_level_set_ = true;
+  }
+  if (has_level_set_) {
+    level_set_wall_records_.assign(wall_history_.size(), {});
+    if (settings_.level_set_contact.options.rule == LevelSetContactRule::kAreaWeighted) {
+      GRANULAR_CHECK(settings_.level_set_contact.reference_area > 0.0,
+                     "the area-weighted LS contact rule needs a reference area > 0");
+    }
+  }
+}
+
+void DemSystem::SyncAngularVelocity(int32_t i) {
+  Particles& p = particles_;
+  const Eigen::Matrix3d rotation = p.orientation[i].toRotationMatrix();
+  p.angular_velocity[i] =
+      rotation * (rotation.transpose() * p.angular_momentum[i])
+                     .cwiseProduct(p.inverse_principal_inertia[i]);
 }
 
 void DemSystem::Initialize() {
+  if (has_level_set_ && settings_.dimension == 3) {
+    for (int32_t i = 0; i < particles_.size(); ++i) {
+      if (!particles_.is_level_set(i) || !particles_.is_free(i)) continue;
+      particles_.angular_momentum[i] = AngularMomentumFromVelocity(
+          particles_.orientation[i], particles_.inverse_principal_inertia[i].cwiseInverse(),
+          particles_.angular_velocity[i]);
+      SyncAngularVelocity(i);
+    }
+  }
   UpdateWalls();
   ApplyPrescribedMotion();
-  Rebuild(nullptr);
+  Rebuild(nullptr, nullptr);
   ComputeForces(0.0);
 }
 
@@ -73,6 +114,13 @@ SystemState DemSystem::Save() const {
   std::sort(state.pair_histories.begin(), state.pair_histories.end(),
             [](const auto& a, const auto& b) { return a.first < b.first; });
   state.wall_histories = wall_history_;
+  if (has_level_set_) {
+    const RecordMap records = CollectLevelSetRecords();
+    state.level_set_pair_records.assign(records.begin(), records.end());
+    std::sort(state.level_set_pair_records.begin(), state.level_set_pair_records.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
+    state.level_set_wall_records = level_set_wall_records_;
+  }
   return state;
 }
 
@@ -84,11 +132,31 @@ void DemSystem::Restore(const SystemState& state) {
   wall_history_ = state.wall_histories;
   wall_force_.assign(wall_history_.size(), Eigen::Vector3d::Zero());
   for (WallEntry& wall : walls_) wall.geometry.UpdatePose(time_);
-  absl::flat_hash_map<std::pair<int64_t, int64_t>, ContactHistory> histories(
-      state.pair_histories.begin(), state.pair_histories.end());
+  HistoryMap histories(state.pair_histories.begin(), state.pair_histories.end());
+  RecordMap records(state.level_set_pair_records.begin(), state.level_set_pair_records.end());
+  if (has_level_set_) {
+    level_set_wall_records_ = state.level_set_wall_records;
+    level_set_wall_records_.resize(wall_history_.size());
+  }
   // Forces were saved with the particles: the rebuild must not re-evaluate contacts (that would
   // advance the springs a second time).
-  Rebuild(&histories);
+  Rebuild(&histories, &records);
+}
+
+DemSystem::RecordMap DemSystem::CollectLevelSetRecords() const {
+  RecordMap records;
+  if (!has_level_set_ || pair_touching_.empty()) return records;
+  for (int32_t i = 0; i < particles_.size(); ++i) {
+    for (int64_t p = list_.row_begin(i); p < list_.row_begin(i + 1); ++p) {
+      if (!pair_touching_[p] || level_set_pair_records_[p].empty()) continue;
+      const int64_t id_i = particles_.id[i];
+      const int64_t id_j = particles_.id[list_.second(p)];
+      std::vector<LevelSetContactRecord> pair_records = level_set_pair_records_[p];
+      if (id_i > id_j) SwapLevelSetRecords(&pair_records);
+      records[{std::min(id_i, id_j), std::max(id_i, id_j)}] = std::move(pair_records);
+    }
+  }
+  return records;
 }
 
 absl::flat_hash_map<std::pair<int64_t, int64_t>, ContactHistory>
@@ -112,10 +180,9 @@ DemSystem::CollectPairHistories() const {
   return histories;
 }
 
-void DemSystem::Rebuild(
-    const absl::flat_hash_map<std::pair<int64_t, int64_t>, ContactHistory>* saved_histories) {
-  absl::flat_hash_map<std::pair<int64_t, int64_t>, ContactHistory> histories =
-      saved_histories != nullptr ? *saved_histories : CollectPairHistories();
+void DemSystem::Rebuild(const HistoryMap* saved_histories, const RecordMap* saved_records) {
+  HistoryMap histories = saved_histories != nullptr ? *saved_histories : CollectPairHistories();
+  RecordMap records = saved_records != nullptr ? *saved_records : CollectLevelSetRecords();
 
   for (int32_t i = 0; i < particles_.size(); ++i) {
     particles_.position[i] = settings_.box.Wrap(particles_.position[i]);
@@ -142,6 +209,17 @@ void DemSystem::Rebuild(
       }
     }
     wall_force_.swap(permuted_forces);
+    if (has_level_set_) {
+      std::vector<std::vector<LevelSetContactRecord>> permuted_records(
+          level_set_wall_records_.size());
+      for (size_t k = 0; k < order.size(); ++k) {
+        for (size_t w = 0; w < wall_count; ++w) {
+          permuted_records[k * wall_count + w].swap(
+              level_set_wall_records_[order[k] * wall_count + w]);
+        }
+      }
+      level_set_wall_records_.swap(permuted_records);
+    }
   }
 
   pairable_.resize(particles_.size());
@@ -155,6 +233,10 @@ void DemSystem::Rebuild(
   pair_force_.assign(pair_count, Eigen::Vector3d::Zero());
   pair_torque_second_.assign(pair_count, Eigen::Vector3d::Zero());
   pair_touching_.assign(pair_count, 0);
+  if (has_level_set_) {
+    level_set_pair_records_.clear();
+    level_set_pair_records_.resize(pair_count);
+  }
   const int32_t n = particles_.size();
   crossing_offsets_.assign(n + 1, 0);
   crossing_pairs_.clear();
@@ -179,6 +261,19 @@ void DemSystem::Rebuild(
       }
       pair_history_[p] = history;
       pair_touching_[p] = 1;
+    }
+  }
+  if (has_level_set_) {
+    for (int32_t i = 0; i < particles_.size(); ++i) {
+      for (int64_t p = list_.row_begin(i); p < list_.row_begin(i + 1); ++p) {
+        const int64_t id_i = particles_.id[i];
+        const int64_t id_j = particles_.id[list_.second(p)];
+        const auto it = records.find({std::min(id_i, id_j), std::max(id_i, id_j)});
+        if (it == records.end()) continue;
+        level_set_pair_records_[p] = it->second;
+        if (id_i > id_j) SwapLevelSetRecords(&level_set_pair_records_[p]);
+        pair_touching_[p] = 1;
+      }
     }
   }
   // Pair force slots start empty: a normal step recomputes them right after this; Restore keeps
@@ -213,6 +308,16 @@ bool DemSystem::ApplyPrescribedMotion() {
 }
 
 void DemSystem::ComputeForces(double closing_half_kick) {
+  // Two instantiations: without LS bodies the sphere kernel compiles exactly as before.
+  if (has_level_set_) {
+    ComputeForcesImpl<true>(closing_half_kick);
+  } else {
+    ComputeForcesImpl<false>(closing_half_kick);
+  }
+}
+
+template <bool kLevelSet>
+void DemSystem::ComputeForcesImpl(double closing_half_kick) {
   const double dt = settings_.time_step;
   const int32_t n = particles_.size();
   Particles& p = particles_;
@@ -248,6 +353,16 @@ void DemSystem::ComputeForces(double closing_half_kick) {
             if (pair_touching_[pair]) {
               pair_history_[pair] = ContactHistory{};
               pair_touching_[pair] = 0;
+              if (kLevelSet) level_set_pair_records_[pair].clear();
+            }
+            continue;
+          }
+          // (shape_i & shape_j) >= 0 iff either is an LS body (kSphere is -1, all bits set).
+          if (kLevelSet && (p.shape[i] & p.shape[j]) >= 0) {
+            const double ratio = LevelSetPair(i, j, pair, block_end, dt);
+            if (ratio > thread_worst_ratio) {
+              thread_worst_ratio = ratio;
+              thread_worst_pair = pair;
             }
             continue;
           }
@@ -323,7 +438,12 @@ void DemSystem::ComputeForces(double closing_half_kick) {
     }
     force += p.force[i];
     torque += p.torque[i];
+    const bool level_set_body = kLevelSet && p.is_level_set(i);
     for (int w = 0; w < wall_count; ++w) {
+      if (level_set_body) {
+        LevelSetWall(i, w, dt, &force, &torque);
+        continue;
+      }
       const size_t slot = static_cast<size_t>(i) * wall_count + w;
       const WallEntry& wall = walls_[w];
       const WallProximity proximity =
@@ -359,7 +479,12 @@ void DemSystem::ComputeForces(double closing_half_kick) {
     particles_.torque[i] = torque;
     if (closing_half_kick > 0.0) {
       p.velocity[i] += closing_half_kick * p.inverse_mass[i] * force;
-      p.angular_velocity[i] += closing_half_kick * p.inverse_inertia[i] * torque;
+      if (level_set_body && !planar) {
+        p.angular_momentum[i] += closing_half_kick * torque;  // ApplyTorqueImpulse
+        SyncAngularVelocity(i);
+      } else {
+        p.angular_velocity[i] += closing_half_kick * p.inverse_inertia[i] * torque;
+      }
     }
     if (!p.position[i].allFinite() || !p.velocity[i].allFinite() ||
         !p.angular_velocity[i].allFinite()) {
@@ -378,7 +503,110 @@ void DemSystem::ComputeForces(double closing_half_kick) {
   worst_overlap_pair_ = worst_pair;
 }
 
+ContactBody DemSystem::BodyView(int32_t i, const Eigen::Vector3d& shift) const {
+  const Particles& p = particles_;
+  ContactBody body;
+  body.shape = p.is_level_set(i) ? &(*shapes_)[p.shape[i]] : nullptr;
+  body.radius = p.radius[i];
+  body.pose.position_W = p.position[i] + shift;
+  body.pose.orientation_WB = p.orientation[i];
+  body.velocity = p.velocity[i];
+  body.angular_velocity = p.angular_velocity[i];
+  return body;
+}
+
+double DemSystem::LevelSetPair(int32_t i, int32_t j, int64_t pair, int32_t block_end,
+                               double dt) {
+  Particles& p = particles_;
+  thread_local std::vector<LevelSetContactPoint> scratch;
+  const double effective_mass = 1.0 / (p.inverse_mass[i] + p.inverse_mass[j]);
+  const LevelSetContactResult result = LevelSetPairContact(
+      BodyView(i, Eigen::Vector3d::Zero()), BodyView(j, list_.shift(pair)),
+      pairs_.Get(p.material[i], p.material[j]), effective_mass, dt, settings_.level_set_contact,
+      &level_set_pair_records_[pair], &scratch);
+  if (!result.touching) {
+    if (pair_touching_[pair]) {
+      pair_history_[pair] = ContactHistory{};
+      pair_touching_[pair] = 0;
+    }
+    return 0.0;
+  }
+  pair_touching_[pair] = 1;
+  pair_force_[pair] = result.force;
+  p.force[i] += result.force;
+  p.torque[i] += result.torque_first;
+  if (j < block_end) {
+    p.force[j] -= result.force;
+    p.torque[j] += result.torque_second;
+  } else {
+    pair_torque_second_[pair] = result.torque_second;
+  }
+  return result.max_overlap / std::min(p.radius[i], p.radius[j]);
+}
+
+void DemSystem::LevelSetWall(int32_t i, int w, double dt, Eigen::Vector3d* force,
+                             Eigen::Vector3d* torque) {
+  const Particles& p = particles_;
+  const size_t slot = static_cast<size_t>(i) * walls_.size() + w;
+  const WallEntry& wall = walls_[w];
+  std::vector<LevelSetContactRecord>& records = level_set_wall_records_[slot];
+  wall_history_[slot] = ContactHistory{};  // LS bodies keep their wall history in `records`
+  if (!wall.active) {
+    records.clear();
+    wall_force_[slot].setZero();
+    return;
+  }
+  const LevelSetContactResult result = LevelSetWallContact(
+      BodyView(i, Eigen::Vector3d::Zero()), wall.geometry, time_,
+      pairs_.Get(p.material[i], wall.material), p.mass[i], dt, settings_.level_set_contact,
+      &records);
+  wall_force_[slot] = result.force;
+  *force += result.force;
+  *torque += result.torque_first;
+}
+
+void DemSystem::AdvanceLevelSetBody(int32_t i, bool damped, double keep, double gain) {
+  Particles& p = particles_;
+  const double dt = settings_.time_step;
+  const double half_dt = 0.5 * dt;
+  if (damped) {
+    p.velocity[i] = keep * p.velocity[i] + gain * p.inverse_mass[i] * p.force[i];
+  } else {
+    p.velocity[i] += half_dt * p.inverse_mass[i] * p.force[i];
+  }
+  if (settings_.dimension == 3) {
+    // Eq. 2.14 applied to L_W (identical to the ω update for a sphere), then the free rotor.
+    if (damped) {
+      p.angular_momentum[i] = keep * p.angular_momentum[i] + gain * p.torque[i];
+    } else {
+      p.angular_momentum[i] += half_dt * p.torque[i];  // ApplyTorqueImpulse
+    }
+    RotationalState state{p.orientation[i], p.angular_momentum[i]};
+    FreeRotorStep(p.inverse_principal_inertia[i].cwiseInverse(), dt, &state);
+    p.orientation[i] = state.orientation_WB;
+    SyncAngularVelocity(i);
+  } else {
+    // About z as a disk (AdvancePlanarRotation's update), α^{n+1} = α^n + Δt ω^{n+1/2}.
+    if (damped) {
+      p.angular_velocity[i] =
+          keep * p.angular_velocity[i] + gain * p.inverse_inertia[i] * p.torque[i];
+    } else {
+      p.angular_velocity[i] += half_dt * p.inverse_inertia[i] * p.torque[i];
+    }
+    p.orientation[i] =
+        (p.orientation[i] *
+         Eigen::Quaterniond(Eigen::AngleAxisd(dt * p.angular_velocity[i].z(),
+                                              Eigen::Vector3d::UnitZ())))
+            .normalized();
+  }
+}
+
 bool DemSystem::AdvanceFreeParticles() {
+  return has_level_set_ ? AdvanceFreeParticlesImpl<true>() : AdvanceFreeParticlesImpl<false>();
+}
+
+template <bool kLevelSet>
+bool DemSystem::AdvanceFreeParticlesImpl() {
   const int32_t n = particles_.size();
   const double dt = settings_.time_step;
   const double half_dt = 0.5 * dt;
@@ -392,7 +620,9 @@ bool DemSystem::AdvanceFreeParticles() {
 #pragma omp parallel for schedule(static) reduction(|| : moved_far)
   for (int32_t i = 0; i < n; ++i) {
     if (!p.is_free(i)) continue;
-    if (damped) {
+    if (kLevelSet && p.is_level_set(i)) {
+      AdvanceLevelSetBody(i, damped, keep, gain);
+    } else if (damped) {
       p.velocity[i] = keep * p.velocity[i] + gain * p.inverse_mass[i] * p.force[i];
       p.angular_velocity[i] =
           keep * p.angular_velocity[i] + gain * p.inverse_inertia[i] * p.torque[i];
@@ -413,7 +643,7 @@ absl::Status DemSystem::Step(bool force_rebuild) {
   time_ = static_cast<double>(step_) * dt;
   UpdateWalls();
   const bool wall_moved_far = ApplyPrescribedMotion();
-  if (force_rebuild || moved_far || wall_moved_far) Rebuild(nullptr);
+  if (force_rebuild || moved_far || wall_moved_far) Rebuild(nullptr, nullptr);
   ComputeForces(settings_.scheme == IntegratorScheme::kVelocityVerlet ? 0.5 * dt : 0.0);
   return CheckGuards();
 }
@@ -465,10 +695,28 @@ double DemSystem::KineticEnergy() const {
   double energy = 0.0;
   for (int32_t i = 0; i < particles_.size(); ++i) {
     if (!particles_.is_free(i)) continue;
-    energy += 0.5 * particles_.mass[i] * particles_.velocity[i].squaredNorm() +
-              0.5 * particles_.angular_velocity[i].squaredNorm() / particles_.inverse_inertia[i];
+    energy += 0.5 * particles_.mass[i] * particles_.velocity[i].squaredNorm();
+    if (particles_.is_level_set(i) && settings_.dimension == 3) {
+      energy += 0.5 * particles_.angular_velocity[i].dot(particles_.angular_momentum[i]);
+    } else {
+      energy +=
+          0.5 * particles_.angular_velocity[i].squaredNorm() / particles_.inverse_inertia[i];
+    }
   }
   return energy;
+}
+
+Eigen::Vector3d DemSystem::AngularMomentum() const {
+  Eigen::Vector3d total = Eigen::Vector3d::Zero();
+  const Particles& p = particles_;
+  for (int32_t i = 0; i < p.size(); ++i) {
+    if (!p.is_free(i)) continue;
+    total += p.mass[i] * p.position[i].cross(p.velocity[i]);
+    total += p.is_level_set(i) && settings_.dimension == 3
+                 ? p.angular_momentum[i]
+                 : Eigen::Vector3d(p.angular_velocity[i] / p.inverse_inertia[i]);
+  }
+  return total;
 }
 
 double DemSystem::PotentialEnergy() const {
@@ -486,6 +734,12 @@ double DemSystem::ElasticEnergy() const {
   for (int32_t i = 0; i < p.size(); ++i) {
     for (int64_t pair = list_.row_begin(i); pair < list_.row_begin(i + 1); ++pair) {
       const int32_t j = list_.second(pair);
+      if (has_level_set_ && (p.shape[i] & p.shape[j]) >= 0) {
+        for (const LevelSetContactRecord& record : level_set_pair_records_[pair]) {
+          energy += record.elastic_energy;
+        }
+        continue;
+      }
       const double overlap =
           p.radius[i] + p.radius[j] -
           (p.position[i] - p.position[j] - list_.shift(pair)).norm();
@@ -548,12 +802,12 @@ Snapshot DemSystem::MakeSnapshot(bool with_contacts) const {
   for (int32_t i : by_id) {
     frame.ids.push_back(p.id[i]);
     frame.positions.push_back(p.position[i]);
-    frame.orientations.push_back(Eigen::Quaterniond::Identity());
+    frame.orientations.push_back(p.orientation[i]);
     frame.velocities.push_back(p.velocity[i]);
     frame.angular_velocities.push_back(p.angular_velocity[i]);
     frame.radii.push_back(p.radius[i]);
     frame.masses.push_back(p.mass[i]);
-    frame.shape_ids.push_back(-1);
+    frame.shape_ids.push_back(p.shape[i]);
     frame.material_ids.push_back(p.material[i]);
     frame.is_fixed.push_back(p.is_free(i) ? 0 : 1);
   }
@@ -577,6 +831,14 @@ Snapshot DemSystem::MakeSnapshot(bool with_contacts) const {
       if (!pair_touching_[pair]) continue;
       const int32_t j = list_.second(pair);
       const Eigen::Vector3d separation = p.position[i] - p.position[j] - list_.shift(pair);
+      if (has_level_set_ && (p.shape[i] & p.shape[j]) >= 0) {
+        // One entry per contact point, with the pair's branch vector.
+        for (const LevelSetContactRecord& record : level_set_pair_records_[pair]) {
+          add_contact(p.id[i], p.id[j], -1, record.point, record.normal, record.force,
+                      -separation);
+        }
+        continue;
+      }
       const double distance = separation.norm();
       const Eigen::Vector3d normal = separation / distance;
       const double overlap = p.radius[i] + p.radius[j] - distance;
@@ -587,6 +849,13 @@ Snapshot DemSystem::MakeSnapshot(bool with_contacts) const {
   const size_t wall_count = walls_.size();
   for (int32_t i = 0; i < p.size(); ++i) {
     for (size_t w = 0; w < wall_count; ++w) {
+      if (has_level_set_ && p.is_level_set(i)) {
+        for (const LevelSetContactRecord& record : level_set_wall_records_[i * wall_count + w]) {
+          add_contact(p.id[i], -1, static_cast<int32_t>(w), record.point, record.normal,
+                      record.force, record.point - p.position[i]);
+        }
+        continue;
+      }
       const Eigen::Vector3d& force = wall_force_[i * wall_count + w];
       if (force.isZero(0.0)) continue;
       const WallProximity proximity = walls_[w].geometry.Proximity(p.position[i]);

@@ -1,5 +1,14 @@
-// dem_system.h -- the DEM stepping loop for spheres (3D) and disks (2D): neighbour lists,
-// pair and wall contacts, integration, guards. SI units.
+// dem_system.h -- the DEM stepping loop for spheres (3D) and disks (2D) and for level-set
+// (LS-DEM) bodies of arbitrary shape: neighbour lists, pair and wall contacts, integration,
+// guards. SI units.
+//
+// LS bodies (Particles::shape >= 0) index a shared table of LevelSetShape; the broad phase uses
+// their bounding radius, pairs and wall contacts involving them go through level_set_contacts.h
+// (the same Hooke/Coulomb law per contact point), and their rotation is advanced in the same
+// kick-drift-kick / centred-damped passes: 3D by the NO_SQUISH free rotor (rigid_body.h) between
+// torque kicks on L_W, 2D about z like disks, with the orientation turned by Δt ω.
+// Sphere-sphere pairs never enter that code (one predictable branch per touching candidate pair
+// when LS bodies are present, none otherwise).
 //
 // Determinism: each pair's force is computed once; forces are summed in an order fixed by the
 // neighbour list and a constant block size (ComputeForces), never by the thread count, so 1, 2
@@ -8,6 +17,7 @@
 #define GRANULAR_SIM_DEM_SYSTEM_H_
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -18,9 +28,11 @@
 #include "granular/boundary/wall.h"
 #include "granular/contact/hooke_contact.h"
 #include "granular/contact/pair_parameters.h"
+#include "granular/geometry/level_set_shape.h"
 #include "granular/io/snapshot.h"
 #include "granular/neighbor/periodic_box.h"
 #include "granular/neighbor/verlet_list.h"
+#include "granular/sim/level_set_contacts.h"
 #include "granular/sim/particles.h"
 
 namespace granular {
@@ -38,7 +50,12 @@ struct SystemSettings {
   double max_overlap_fraction = 0.2;
   double max_distance_outside_domain = 0.0;  // [m]
   int threads = 0;               // 0 = OpenMP default
+  // LS-DEM contact rule (LS-LS pairs, LS-wall contacts); unused without LS bodies.
+  LevelSetContactSettings level_set_contact;
 };
+
+// The shapes LS bodies refer to by Particles::shape; shared, never copied per particle.
+using ShapeTable = std::shared_ptr<const std::vector<LevelSetShape>>;
 
 // Coefficients per (material, material) pair; symmetric.
 class PairTable {
@@ -75,6 +92,11 @@ struct SystemState {
   // Histories of touching pairs keyed by (smaller id, larger id), oriented smaller-id-first.
   std::vector<std::pair<std::pair<int64_t, int64_t>, ContactHistory>> pair_histories;
   std::vector<ContactHistory> wall_histories;  // particle-major, walls minor
+  // Contact points of touching pairs with an LS body, keyed and oriented as pair_histories.
+  std::vector<std::pair<std::pair<int64_t, int64_t>, std::vector<LevelSetContactRecord>>>
+      level_set_pair_records;
+  // LS bodies' wall contact points, particle-major, walls minor (empty without LS bodies).
+  std::vector<std::vector<LevelSetContactRecord>> level_set_wall_records;
 };
 
 class DemSystem {
@@ -83,10 +105,12 @@ class DemSystem {
   // a constant, so the floating-point association order never depends on the thread count.
   static constexpr int32_t kForceBlockSize = 2048;
 
+  // `shapes` must hold every shape index used by `particles` (CHECK), with their dimension.
   DemSystem(const SystemSettings& settings, Particles particles, std::vector<WallEntry> walls,
-            PairTable pairs);
+            PairTable pairs, ShapeTable shapes = nullptr);
 
-  // Builds the neighbour list and the forces of the initial state.
+  // Builds the neighbour list and the forces of the initial state. 3D LS bodies take their
+  // angular momentum from the particles' angular velocities here.
   void Initialize();
   // Restores a saved state (instead of Initialize).
   void Restore(const SystemState& state);
@@ -107,6 +131,10 @@ class DemSystem {
   const Particles& particles() const { return particles_; }
   const SystemSettings& settings() const { return settings_; }
   const std::vector<WallEntry>& walls() const { return walls_; }
+  const ShapeTable& shapes() const { return shapes_; }
+  bool has_level_set_bodies() const { return has_level_set_; }
+  // Angular momentum about the centres plus orbital momentum, free particles [kg m²/s].
+  Eigen::Vector3d AngularMomentum() const;
   int64_t rebuild_count() const { return rebuild_count_; }
 
   // Observables for time series.
@@ -115,7 +143,7 @@ class DemSystem {
   double PotentialEnergy() const;         // -m g . x, free particles [J]
   double ElasticEnergy() const;           // normal springs 1/2 k_n delta^2 [J]
   Eigen::Vector3d CenterOfMass() const;   // free particles [m]
-  int64_t ContactCount() const;           // particle-particle contacts touching now
+  int64_t ContactCount() const;           // particle-particle contacts touching now (pairs)
   double MaxSpeed() const;                // [m/s]
   // Total force the particles exert on wall `w` [N].
   Eigen::Vector3d WallForce(int w) const;
@@ -124,17 +152,35 @@ class DemSystem {
   // Moves fixed particles along their walls' prescribed motion; true if one moved more than
   // half the skin since the last neighbour-list build.
   bool ApplyPrescribedMotion();
-  void Rebuild(const absl::flat_hash_map<std::pair<int64_t, int64_t>, ContactHistory>*
-                   saved_histories);
+  using HistoryMap = absl::flat_hash_map<std::pair<int64_t, int64_t>, ContactHistory>;
+  using RecordMap =
+      absl::flat_hash_map<std::pair<int64_t, int64_t>, std::vector<LevelSetContactRecord>>;
+  void Rebuild(const HistoryMap* saved_histories, const RecordMap* saved_records);
   // Evaluates all forces; with `closing_half_kick` > 0 also applies velocity Verlet's closing
   // half kick in the same pass and records the first particle breaking a guard.
   void ComputeForces(double closing_half_kick);
+  template <bool kLevelSet>
+  void ComputeForcesImpl(double closing_half_kick);
   // Opening half kick (or the damped update, eq. 2.13-2.14) and drift (eq. 2.15) in one pass;
   // true if a particle moved more than half the skin since the last build.
   bool AdvanceFreeParticles();
+  template <bool kLevelSet>
+  bool AdvanceFreeParticlesImpl();
   void UpdateWalls();
   absl::Status CheckGuards() const;
   absl::flat_hash_map<std::pair<int64_t, int64_t>, ContactHistory> CollectPairHistories() const;
+  // LS pairs' records keyed by (smaller id, larger id), oriented smaller-id-first.
+  RecordMap CollectLevelSetRecords() const;
+  // Contact of pair `pair` (first i, second j) when one of them is an LS body; scatters like the
+  // sphere kernel. Returns the overlap / smaller radius for the guard.
+  double LevelSetPair(int32_t i, int32_t j, int64_t pair, int32_t block_end, double dt);
+  // Wall `w` against LS body i: adds to `force` and `torque`.
+  void LevelSetWall(int32_t i, int w, double dt, Eigen::Vector3d* force, Eigen::Vector3d* torque);
+  ContactBody BodyView(int32_t i, const Eigen::Vector3d& shift) const;
+  // Opening half kick (or damped update) and rotation of free LS body i (not the drift).
+  void AdvanceLevelSetBody(int32_t i, bool damped, double keep, double gain);
+  // ω = R diag(1/I) Rᵀ L for 3D LS body i.
+  void SyncAngularVelocity(int32_t i);
 
   SystemSettings settings_;
   Particles particles_;
@@ -142,6 +188,12 @@ class DemSystem {
   PairTable pairs_;
   VerletList list_;
   std::vector<uint8_t> pairable_;
+  ShapeTable shapes_;
+  bool has_level_set_ = false;
+  // Contact points of LS pairs (indexed by pair; empty vectors for sphere pairs) and of LS
+  // bodies' wall contacts (index i * walls + w); both empty when there are no LS bodies.
+  std::vector<std::vector<LevelSetContactRecord>> level_set_pair_records_;
+  std::vector<std::vector<LevelSetContactRecord>> level_set_wall_records_;
 
   // Per-pair slots (see the determinism note above).
   std::vector<ContactHistory> pair_history_;

@@ -37,6 +37,16 @@ absl::Status Range(bool ok, const std::string& field, const std::string& range, 
                                                  unit.empty() ? "" : " ", unit, ", got ", value));
 }
 
+// An unset clip (radius 0) is allowed; a set one needs a positive radius and a non-zero axis.
+absl::Status ValidateCylinderClip(const proto::CylinderClip& clip, const std::string& path) {
+  if (clip.radius_m() == 0.0) return absl::OkStatus();
+  RETURN_IF_ERROR(Range(clip.radius_m() > 0.0, path + ".radius_m", "> 0 m", clip.radius_m()));
+  const double axis_norm =
+      std::sqrt(clip.axis().x() * clip.axis().x() + clip.axis().y() * clip.axis().y() +
+                clip.axis().z() * clip.axis().z());
+  return Range(axis_norm > 0.0, path + ".axis", "non-zero (|axis| > 0)", axis_norm);
+}
+
 absl::Status ValidatePair(const proto::PairCoefficients& pair, const std::string& path) {
   RETURN_IF_ERROR(Range(pair.sliding_friction() >= 0.0 && std::isfinite(pair.sliding_friction()),
                         path + ".sliding_friction", ">= 0", pair.sliding_friction()));
@@ -61,6 +71,138 @@ absl::Status ValidateSizes(const proto::SizeDistribution& sizes, const std::stri
   RETURN_IF_ERROR(Range(sizes.max_diameter_m() >= sizes.mean_diameter_m(),
                         path + ".max_diameter_m", ">= mean_diameter_m", sizes.max_diameter_m(),
                         "m"));
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+namespace {
+
+// Level-set shapes (proto/shapes.proto): names, sources, dimensions, grid and nodes.
+absl::Status ValidateShapes(const proto::Study& study) {
+  std::set<std::string> names;
+  for (int k = 0; k < study.shapes_size(); ++k) {
+    const proto::Shape& shape = study.shapes(k);
+    const std::string path = absl::StrCat("shapes[", k, "]");
+    if (shape.name().empty()) return absl::InvalidArgumentError(path + ".name must be set, got ''");
+    if (!names.insert(shape.name()).second) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(path, ".name '", shape.name(), "' is used by an earlier shape"));
+    }
+    int dimension = 3;
+    switch (shape.source_case()) {
+      case proto::Shape::kSphere:
+        RETURN_IF_ERROR(Range(shape.sphere().radius_m() > 0.0, path + ".sphere.radius_m", "> 0",
+                              shape.sphere().radius_m(), "m"));
+        break;
+      case proto::Shape::kDisk:
+        dimension = 2;
+        RETURN_IF_ERROR(Range(shape.disk().radius_m() > 0.0, path + ".disk.radius_m", "> 0",
+                              shape.disk().radius_m(), "m"));
+        break;
+      case proto::Shape::kBox: {
+        const proto::Vector3& half = shape.box().half_extents_m();
+        RETURN_IF_ERROR(Range(std::min({half.x(), half.y(), half.z()}) > 0.0,
+                              path + ".box.half_extents_m", "> 0 in every component",
+                              std::min({half.x(), half.y(), half.z()}), "m"));
+        break;
+      }
+      case proto::Shape::kRectangle:
+        dimension = 2;
+        RETURN_IF_ERROR(Range(std::min(shape.rectangle().half_x_m(), shape.rectangle().half_y_m()) >
+                                  0.0,
+                              path + ".rectangle.half_x_m/half_y_m", "> 0",
+                              std::min(shape.rectangle().half_x_m(), shape.rectangle().half_y_m()),
+                              "m"));
+        break;
+      case proto::Shape::kSuperellipsoid: {
+        const proto::SuperellipsoidShape& se = shape.superellipsoid();
+        const proto::Vector3& half = se.half_extents_m();
+        RETURN_IF_ERROR(Range(std::min({half.x(), half.y(), half.z()}) > 0.0,
+                              path + ".superellipsoid.half_extents_m", "> 0 in every component",
+                              std::min({half.x(), half.y(), half.z()}), "m"));
+        RETURN_IF_ERROR(Range(se.epsilon_e() >= 0.1 && se.epsilon_e() <= 1.0,
+                              path + ".superellipsoid.epsilon_e", "in [0.1, 1]", se.epsilon_e()));
+        RETURN_IF_ERROR(Range(se.epsilon_n() >= 0.1 && se.epsilon_n() <= 1.0,
+                              path + ".superellipsoid.epsilon_n", "in [0.1, 1]", se.epsilon_n()));
+        break;
+      }
+      case proto::Shape::kPolygon:
+        dimension = 2;
+        if (shape.polygon().xy_m_size() < 6 || shape.polygon().xy_m_size() % 2 != 0) {
+          return absl::InvalidArgumentError(absl::StrCat(
+              path, ".polygon.xy_m must hold x, y pairs of >= 3 vertices, got ",
+              shape.polygon().xy_m_size(), " values"));
+        }
+        break;
+      case proto::Shape::kFrame:
+        if (shape.frame().kind() == proto::FrameShape::KIND_UNSET) {
+          return absl::InvalidArgumentError(path + ".frame.kind must be OCTAHEDRAL or CUBICAL");
+        }
+        RETURN_IF_ERROR(Range(shape.frame().edge_length_m() > 0.0, path + ".frame.edge_length_m",
+                              "> 0", shape.frame().edge_length_m(), "m"));
+        RETURN_IF_ERROR(Range(shape.frame().bar_radius_m() > 0.0, path + ".frame.bar_radius_m",
+                              "> 0", shape.frame().bar_radius_m(), "m"));
+        break;
+      case proto::Shape::kLibrary: {
+        const std::string& entry = shape.library().entry();
+        if (entry.rfind("sand_grain_", 0) == 0) {
+          dimension = 2;
+          RETURN_IF_ERROR(Range(shape.library().equivalent_diameter_m() > 0.0,
+                                path + ".library.equivalent_diameter_m", "> 0",
+                                shape.library().equivalent_diameter_m(), "m"));
+        } else if (entry != "yade_superellipsoid") {
+          return absl::InvalidArgumentError(absl::StrCat(
+              path, ".library.entry must be 'yade_superellipsoid' or 'sand_grain_<0..10>', got '",
+              entry, "'"));
+        }
+        break;
+      }
+      case proto::Shape::SOURCE_NOT_SET:
+        return absl::InvalidArgumentError(path + " must set a source (sphere, disk, box, "
+                                          "rectangle, superellipsoid, polygon, frame, library)");
+    }
+    if (dimension != study.dimension()) {
+      return absl::InvalidArgumentError(absl::StrCat(path, " is a ", dimension,
+                                                     "D shape in a ", study.dimension(),
+                                                     "D study"));
+    }
+    const bool library_defaults =
+        shape.has_library() && shape.library().entry() == "yade_superellipsoid";
+    if (!library_defaults || shape.grid_spacing_m() != 0.0) {
+      RETURN_IF_ERROR(Range(shape.grid_spacing_m() > 0.0, path + ".grid_spacing_m", "> 0",
+                            shape.grid_spacing_m(), "m"));
+    }
+    const int min_nodes = dimension == 2 ? 3 : 4;
+    if (!library_defaults || shape.surface_nodes() != 0) {
+      RETURN_IF_ERROR(Range(shape.surface_nodes() >= min_nodes, path + ".surface_nodes",
+                            absl::StrCat(">= ", min_nodes), shape.surface_nodes()));
+    }
+  }
+  const proto::LevelSetContact& contact = study.level_set_contact();
+  if (contact.rule() == proto::LevelSetContact::AREA_WEIGHTED) {
+    RETURN_IF_ERROR(Range(contact.reference_area_m2() > 0.0,
+                          "level_set_contact.reference_area_m2", "> 0 for AREA_WEIGHTED",
+                          contact.reference_area_m2(), "m^2"));
+  }
+  return absl::OkStatus();
+}
+
+// A source naming a shape needs that shape and a lattice placement.
+absl::Status ValidateSourceShape(const proto::Study& study, const proto::ParticleSource& source,
+                                 const std::string& path) {
+  if (source.shape().empty()) return absl::OkStatus();
+  bool known = false;
+  for (const proto::Shape& shape : study.shapes()) known = known || shape.name() == source.shape();
+  if (!known) {
+    return absl::InvalidArgumentError(absl::StrCat(path, ".shape names unknown shape '",
+                                                   source.shape(), "' (see shapes[].name)"));
+  }
+  if (!source.has_lattice()) {
+    return absl::UnimplementedError(absl::StrCat(
+        path, ".shape = '", source.shape(),
+        "': level-set particles can only be placed by a lattice source so far"));
+  }
   return absl::OkStatus();
 }
 
@@ -249,6 +391,8 @@ absl::Status ValidateStudy(const proto::Study& study) {
                               lattice.jitter_fraction()));
         RETURN_IF_ERROR(Range(lattice.max_count() >= 0, path + ".lattice.max_count", ">= 0",
                               lattice.max_count()));
+        RETURN_IF_ERROR(ValidateCylinderClip(lattice.inside_cylinder(),
+                                             path + ".lattice.inside_cylinder"));
         break;
       }
       case proto::ParticleSource::kDataFile:
@@ -266,16 +410,14 @@ absl::Status ValidateStudy(const proto::Study& study) {
                                   source.glued_layer().coverage() <= 0.9,
                               path + ".glued_layer.coverage", "in (0, 0.9]",
                               source.glued_layer().coverage()));
+        RETURN_IF_ERROR(ValidateCylinderClip(source.glued_layer().inside_cylinder(),
+                                             path + ".glued_layer.inside_cylinder"));
         break;
       case proto::ParticleSource::PLACEMENT_NOT_SET:
         return absl::InvalidArgumentError(
             absl::StrCat(path, " must set lattice, data_file or glued_layer, got none"));
     }
-    if (!source.shape().empty()) {
-      return absl::UnimplementedError(absl::StrCat(
-          path, ".shape = '", source.shape(),
-          "': level-set particles are not yet coupled to the stepping loop; use spheres"));
-    }
+    RETURN_IF_ERROR(ValidateSourceShape(study, source, path));
   }
   if (free_sources == 0) {
     return absl::InvalidArgumentError("particles must include a lattice or data_file source");
@@ -312,6 +454,10 @@ absl::Status ValidateStudy(const proto::Study& study) {
     RETURN_IF_ERROR(Range(study.stages(i).duration_s() > 0.0,
                           absl::StrCat("stages[", i, "].duration_s"), "> 0",
                           study.stages(i).duration_s(), "s"));
+    RETURN_IF_ERROR(Range(study.stages(i).minimum_duration_s() >= 0.0 &&
+                              study.stages(i).minimum_duration_s() <= study.stages(i).duration_s(),
+                          absl::StrCat("stages[", i, "].minimum_duration_s"),
+                          "in [0, duration_s]", study.stages(i).minimum_duration_s(), "s"));
     RETURN_IF_ERROR(Range(study.stages(i).stop_below_kinetic_energy_per_particle_j() >= 0.0,
                           absl::StrCat("stages[", i, "].stop_below_kinetic_energy_per_particle_j"),
                           ">= 0", study.stages(i).stop_below_kinetic_energy_per_particle_j(), "J"));
@@ -321,6 +467,9 @@ absl::Status ValidateStudy(const proto::Study& study) {
   }
   RETURN_IF_ERROR(Range(study.output().frame_interval_s() >= 0.0, "output.frame_interval_s",
                         ">= 0", study.output().frame_interval_s(), "s"));
+  RETURN_IF_ERROR(Range(study.output().frames_start_time_s() >= 0.0,
+                        "output.frames_start_time_s", ">= 0", study.output().frames_start_time_s(),
+                        "s"));
   RETURN_IF_ERROR(Range(study.output().checkpoint_interval_steps() >= 0,
                         "output.checkpoint_interval_steps", ">= 0",
                         study.output().checkpoint_interval_steps()));
@@ -328,7 +477,7 @@ absl::Status ValidateStudy(const proto::Study& study) {
                             study.guards().max_overlap_fraction_of_radius() <= 1.0,
                         "guards.max_overlap_fraction_of_radius", "in [0, 1] (0 = default 0.2)",
                         study.guards().max_overlap_fraction_of_radius()));
-  return absl::OkStatus();
+  return ValidateShapes(study);
 }
 
 }  // namespace granular

@@ -155,11 +155,18 @@ absl::StatusOr<RunRecord> RunStudy(const proto::Study& study, const RunOptions& 
         record.time_series.times.push_back(system.time());
         record.time_series.samples.push_back(Sample(system));
         const double threshold = stage.stop_below_kinetic_energy_per_particle_j();
-        if (threshold > 0.0 && record.time_series.samples.back()[0] / free_count < threshold) {
+        // A stage that starts at rest (a poured column before release) would otherwise stop at
+        // its first sample; the criterion only applies after the stage's minimum duration.
+        const bool past_minimum =
+            (step - runner.stage_start_step) * dt >= stage.minimum_duration_s() - 0.5 * dt;
+        if (threshold > 0.0 && past_minimum &&
+            record.time_series.samples.back()[0] / free_count < threshold) {
           stage_done = true;
         }
       }
-      if (frame_every > 0 && step % frame_every == 0) {
+      // Half a step of slack so a start time on a frame step is kept despite rounding.
+      if (frame_every > 0 && step % frame_every == 0 &&
+          system.time() >= study.output().frames_start_time_s() - 0.5 * dt) {
         record.frames.push_back(system.MakeSnapshot(with_contacts));
       }
       if (step >= stage_end) stage_done = true;

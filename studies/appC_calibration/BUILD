@@ -32,3 +32,35 @@ study_golden_test(
     config = "configs/column_collapse_ci.pbtxt",
     golden = "golden/column_collapse_ci.golden.pbtxt",
 )
+
+cc_library(
+    name = "drum_calibration_observables",
+    srcs = ["drum_calibration_observables.cc"],
+    hdrs = ["drum_calibration_observables.h"],
+    deps = [
+        "//analysis/coarse_grain:wall_velocity",
+        "//analysis/layers",
+        "//analysis/repose:drum_surface",
+        "//analysis/repose:dynamic_angle",
+        "//analysis/table",
+        "//granular/common:constants",
+        "//granular/sim:study_runner",
+        "//proto:granular_cc_proto",
+        "@system_libs//:absl",
+        "@system_libs//:eigen",
+    ],
+)
+
+# No golden: the walled drum costs 0.1-1.6 core-hours even at ci scale (see
+# studies/ch3_rotating_drum/README.md); the analysis is shared with the ch3 golden.
+cc_binary(
+    name = "drum_calibration",
+    srcs = ["drum_calibration_main.cc"],
+    data = ["//studies/ch3_rotating_drum:configs/drum_w21_mu0.4_w02.59_ci.pbtxt",
+            "//studies/ch3_rotating_drum:configs/drum_w21_mu0.4_w05.73_ci.pbtxt",
+            "//studies/ch3_rotating_drum:configs/drum_w21_mu0.4_w11.23_ci.pbtxt"],
+    deps = [
+        ":drum_calibration_observables",
+        "//studies/common:study_main",
+    ],
+)

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
@@ -116,10 +117,27 @@ absl::Status Run(const StudyDefinition& definition) {
   options.restart = absl::GetFlag(FLAGS_restart);
   options.quiet = absl::GetFlag(FLAGS_quiet);
   ASSIGN_OR_RETURN(RunRecord record, RunStudy(study, options));
-  ASSIGN_OR_RETURN(auto observables, definition.extract(study, record));
+  StudyResults results;
+  if (definition.extract_results) {
+    ASSIGN_OR_RETURN(results, definition.extract_results(study, record));
+  } else {
+    ASSIGN_OR_RETURN(results.scalars, definition.extract(study, record));
+  }
+  const std::map<std::string, double>& observables = results.scalars;
 
   const std::string run_path = absl::StrCat(output_dir, "/", study.output().path());
   RETURN_IF_ERROR(WriteRunFile(run_path, study, config_text, record, observables));
+  std::vector<std::string> table_paths;
+  const std::string stem = run_path.size() > 3 && run_path.substr(run_path.size() - 3) == ".h5"
+                               ? run_path.substr(0, run_path.size() - 3)
+                               : run_path;
+  for (const auto& [key, text] : results.text_files) {
+    const std::string path = absl::StrCat(stem, ".", key);
+    std::ofstream file(path);
+    file << text;
+    if (!file.good()) return absl::UnavailableError(absl::StrCat("cannot write '", path, "'"));
+    table_paths.push_back(path);
+  }
 
   std::printf("study %s (config %s, seed %llu)\n", study.name().c_str(), config_path.c_str(),
               static_cast<unsigned long long>(study.seed()));
@@ -134,6 +152,7 @@ absl::Status Run(const StudyDefinition& definition) {
   for (const auto& [name, value] : observables) std::printf("  %-40s %.6g\n", name.c_str(), value);
   std::printf("  wrote %s\n  wrote %s\n", run_path.c_str(),
               XdmfPathForRunFile(run_path).c_str());
+  for (const std::string& path : table_paths) std::printf("  wrote %s\n", path.c_str());
 
   if (!absl::GetFlag(FLAGS_write_golden).empty()) {
     ASSIGN_OR_RETURN(proto::ToleranceSpec spec, ReadToleranceSpec(absl::GetFlag(FLAGS_tolerances)));

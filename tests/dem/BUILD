@@ -5,6 +5,7 @@ package(default_visibility = ["//visibility:private"])
 cc_library(
     name = "dem_test_util",
     testonly = True,
+    visibility = ["//tests:__subpackages__"],
     hdrs = ["dem_test_util.h"],
     deps = [
         "//granular/sim:dem_system",

@@ -1,0 +1,92 @@
+#include "analysis/repose/drum_surface.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <vector>
+
+#include "Eigen/Geometry"
+#include "absl/strings/str_cat.h"
+#include "analysis/fit/least_squares.h"
+
+namespace granular::analysis {
+
+absl::StatusOr<DrumSurface> DrumSurfaceLine(const Snapshot& snapshot,
+                                            const DrumSurfaceOptions& options) {
+  if (!(options.mean_diameter > 0.0) || !(options.column_width > 0.0) ||
+      !(options.half_span > options.column_width) || !(options.drum_width > 0.0) ||
+      !(options.top_coverage > 0.0)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "DrumSurfaceLine: need mean_diameter > 0, column_width > 0, half_span > column_width, "
+        "drum_width > 0 and top_coverage > 0 (got ", options.mean_diameter, ", ",
+        options.column_width, ", ", options.half_span, ", ", options.drum_width, ", ",
+        options.top_coverage, ")"));
+  }
+  if (options.axis_W.norm() == 0.0) {
+    return absl::InvalidArgumentError("DrumSurfaceLine: axis_W must be non-zero");
+  }
+  const Eigen::Vector3d axis = options.axis_W.normalized();
+  const Eigen::Vector3d up_raw = options.up_W - options.up_W.dot(axis) * axis;
+  if (up_raw.norm() < 1e-9 * std::max(1.0, options.up_W.norm())) {
+    return absl::InvalidArgumentError("DrumSurfaceLine: up_W must not be parallel to the axis");
+  }
+  DrumSurface surface;
+  surface.up_W = up_raw.normalized();
+  surface.horizontal_W = surface.up_W.cross(axis);
+
+  const int columns = static_cast<int>(std::floor(2.0 * options.half_span / options.column_width));
+  const double first = -0.5 * columns * options.column_width;
+  const int rank = std::max(
+      1, static_cast<int>(std::lround(options.top_coverage * options.column_width *
+                                      options.drum_width /
+                                      (options.mean_diameter * options.mean_diameter))));
+  std::vector<std::vector<double>> heights(columns);
+  const ParticleFrame& p = snapshot.particles;
+  for (size_t i = 0; i < p.size(); ++i) {
+    if (!p.is_fixed.empty() && p.is_fixed[i]) continue;
+    const Eigen::Vector3d offset = p.positions[i] - options.axis_point_W;
+    const double h = offset.dot(surface.horizontal_W);
+    const int column = static_cast<int>(std::floor((h - first) / options.column_width));
+    if (column < 0 || column >= columns) continue;
+    heights[column].push_back(offset.dot(surface.up_W));
+  }
+  std::vector<double> xs, ys;
+  for (int c = 0; c < columns; ++c) {
+    std::vector<double>& column = heights[c];
+    if (static_cast<int>(column.size()) < rank) continue;
+    std::nth_element(column.begin(), column.begin() + (rank - 1), column.end(),
+                     std::greater<double>());
+    xs.push_back(first + (c + 0.5) * options.column_width);
+    ys.push_back(column[rank - 1]);
+  }
+  if (xs.size() < 3) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "DrumSurfaceLine: only ", xs.size(), " of ", columns, " columns hold ", rank,
+        " particles; need >= 3"));
+  }
+  absl::StatusOr<FitResult> fit = FitStraightLine(xs, ys);
+  if (!fit.ok()) return fit.status();
+  const double slope = fit->parameters[1];
+  surface.angle = std::atan(slope);
+  surface.angle_error = fit->standard_errors[1] / (1.0 + slope * slope);
+  surface.height_at_axis = fit->parameters[0];
+  surface.columns_used = static_cast<int>(xs.size());
+  return surface;
+}
+
+absl::StatusOr<Frame> DrumCentreFrame(const DrumSurface& surface, double surface_angle,
+                                      const Eigen::Vector3d& origin_W,
+                                      const Eigen::Vector3d& angular_velocity_W) {
+  // The surface line rises along `along` when the angle is positive; the flow runs down it.
+  const Eigen::Vector3d along =
+      std::cos(surface_angle) * surface.horizontal_W + std::sin(surface_angle) * surface.up_W;
+  const Eigen::Vector3d y_axis = surface_angle >= 0.0 ? Eigen::Vector3d(-along) : along;
+  const Eigen::Vector3d z_axis =
+      std::sin(surface_angle) * surface.horizontal_W - std::cos(surface_angle) * surface.up_W;
+  absl::StatusOr<Frame> frame = FrameFromAxes(origin_W, y_axis.cross(z_axis), y_axis, z_axis);
+  if (!frame.ok()) return frame.status();
+  frame->angular_velocity_W = angular_velocity_W;
+  return frame;
+}
+
+}  // namespace granular::analysis

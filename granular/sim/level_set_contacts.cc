@@ -1,0 +1,242 @@
+#include "granular/sim/level_set_contacts.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "granular/common/check.h"
+
+namespace granular {
+namespace {
+
+constexpr uint64_t kDirectionBit = uint64_t{1} << 32;
+
+// The pair's law scaled by the area weight w (kAreaWeighted), with the restitution damping
+// resolved at the unscaled stiffness first so every spring and dashpot scales linearly in w.
+PairParameters WeightedParameters(const PairParameters& params, double effective_mass,
+                                  double weight) {
+  PairParameters scaled = params;
+  double gamma_n = params.absolute_normal_damping;
+  if (gamma_n < 0.0) {
+    gamma_n = params.restitution_damping_factor >= 0.0
+                  ? params.restitution_damping_factor *
+                        std::sqrt(effective_mass * params.normal_stiffness)
+                  : NormalDampingFromRestitution(params.restitution, effective_mass,
+                                                 params.normal_stiffness);
+  }
+  scaled.absolute_normal_damping = weight * gamma_n;
+  scaled.normal_stiffness *= weight;
+  scaled.tangential_stiffness *= weight;
+  scaled.tangential_damping *= weight;
+  return scaled;
+}
+
+// Velocity of body `b`'s material at `point`.
+Eigen::Vector3d PointVelocity(const ContactBody& b, const Eigen::Vector3d& point) {
+  return b.velocity + b.angular_velocity.cross(point - b.pose.position_W);
+}
+
+// Evaluates the shared Hooke/Coulomb law at one point and stores it in `record`.
+void EvaluatePoint(const PairParameters& params, double effective_mass, double dt,
+                   const Eigen::Vector3d& point, const Eigen::Vector3d& normal, double overlap,
+                   const Eigen::Vector3d& relative_velocity, LevelSetContactRecord* record) {
+  const ContactGeometry geometry{normal, overlap, relative_velocity, effective_mass};
+  const ContactForce force = HookeContactForce(params, geometry, dt, record->history);
+  record->point = point;
+  record->normal = normal;
+  record->overlap = overlap;
+  record->force = force.normal_force + force.tangential_force;
+  record->elastic_energy =
+      0.5 * params.normal_stiffness * overlap * overlap +
+      0.5 * params.tangential_stiffness * record->history.tangential_displacement.squaredNorm();
+}
+
+// Scratch for the new record list of the per-node rules (one per thread; only its capacity
+// carries over between calls, never its contents).
+std::vector<LevelSetContactRecord>& FreshRecords() {
+  thread_local std::vector<LevelSetContactRecord> fresh;
+  fresh.clear();
+  return fresh;
+}
+
+// History of `key` among `old` (sorted by key), advancing the merge cursor.
+ContactHistory MatchHistory(const std::vector<LevelSetContactRecord>& old, uint64_t key,
+                            size_t* cursor) {
+  while (*cursor < old.size() && old[*cursor].key < key) ++*cursor;
+  if (*cursor < old.size() && old[*cursor].key == key) return old[*cursor].history;
+  return ContactHistory{};
+}
+
+}  // namespace
+
+LevelSetContactResult LevelSetPairContact(const ContactBody& first, const ContactBody& second,
+                                          const PairParameters& params, double effective_mass,
+                                          double dt, const LevelSetContactSettings& settings,
+                                          std::vector<LevelSetContactRecord>* records,
+                                          std::vector<LevelSetContactPoint>* scratch) {
+  GRANULAR_CHECK(first.shape != nullptr || second.shape != nullptr,
+                 "LevelSetPairContact: a sphere-sphere pair belongs to the DEM kernel");
+  LevelSetContactResult result;
+  scratch->clear();
+  const LevelSetContactRule rule = settings.options.rule;
+  bool single_point = rule == LevelSetContactRule::kMaxPenetration;
+  if (first.shape != nullptr && second.shape != nullptr) {
+    DetectLevelSetContact(*first.shape, first.pose, *second.shape, second.pose, settings.options,
+                          scratch);
+  } else {
+    // LS body against a sphere: the level set at the sphere's centre.
+    single_point = true;
+    const bool sphere_is_first = first.shape == nullptr;
+    const ContactBody& sphere = sphere_is_first ? first : second;
+    const ContactBody& body = sphere_is_first ? second : first;
+    const Eigen::Matrix3d rotation = body.pose.orientation_WB.toRotationMatrix();
+    Eigen::Vector3d centre_B =
+        rotation.transpose() * (sphere.pose.position_W - body.pose.position_W);
+    if (body.shape->dimension == 2) centre_B.z() = 0.0;
+    if (centre_B.norm() < body.shape->bounding_radius + sphere.radius) {
+      Eigen::Vector3d gradient_B;
+      const double phi = body.shape->level_set.ValueAndGradient(centre_B, &gradient_B);
+      const double overlap = sphere.radius - phi;
+      if (overlap > 0.0) {
+        const double gradient_norm = gradient_B.norm();
+        const Eigen::Vector3d outward_W =
+            rotation * (gradient_norm > 0.0 ? Eigen::Vector3d(gradient_B / gradient_norm)
+                                            : centre_B.normalized());
+        LevelSetContactPoint point;
+        point.overlap = overlap;
+        point.normal_W = sphere_is_first ? outward_W : Eigen::Vector3d(-outward_W);
+        // Midpoint of the overlap along the normal, as for two spheres.
+        point.point_W = sphere.pose.position_W - (sphere.radius - 0.5 * overlap) * outward_W;
+        scratch->push_back(point);
+      }
+    }
+  }
+  if (scratch->empty()) {
+    records->clear();
+    return result;
+  }
+  result.touching = true;
+  if (single_point) {
+    const LevelSetContactPoint& point = (*scratch)[0];
+    if (records->size() != 1) {
+      records->assign(1, LevelSetContactRecord{});
+    }
+    LevelSetContactRecord& record = (*records)[0];
+    record.key = point.key;
+    const Eigen::Vector3d relative_velocity =
+        PointVelocity(first, point.point_W) - PointVelocity(second, point.point_W);
+    EvaluatePoint(params, effective_mass, dt, point.point_W, point.normal_W, point.overlap,
+                  relative_velocity, &record);
+  } else {
+    std::vector<LevelSetContactRecord>& fresh = FreshRecords();
+    size_t cursor = 0;
+    const bool weighted = rule == LevelSetContactRule::kAreaWeighted;
+    for (const LevelSetContactPoint& point : *scratch) {
+      LevelSetContactRecord record;
+      record.key = point.key;
+      record.history = MatchHistory(*records, point.key, &cursor);
+      const Eigen::Vector3d relative_velocity =
+          PointVelocity(first, point.point_W) - PointVelocity(second, point.point_W);
+      EvaluatePoint(weighted ? WeightedParameters(params, effective_mass,
+                                                  point.area / settings.reference_area)
+                             : params,
+                    effective_mass, dt, point.point_W, point.normal_W, point.overlap,
+                    relative_velocity, &record);
+      fresh.push_back(record);
+    }
+    records->swap(fresh);
+  }
+  for (const LevelSetContactRecord& record : *records) {
+    result.force += record.force;
+    result.torque_first += (record.point - first.pose.position_W).cross(record.force);
+    result.torque_second -= (record.point - second.pose.position_W).cross(record.force);
+    result.max_overlap = std::max(result.max_overlap, record.overlap);
+  }
+  return result;
+}
+
+LevelSetContactResult LevelSetWallContact(const ContactBody& body, const Wall& wall, double time,
+                                          const PairParameters& params, double mass, double dt,
+                                          const LevelSetContactSettings& settings,
+                                          std::vector<LevelSetContactRecord>* records) {
+  GRANULAR_CHECK(body.shape != nullptr, "LevelSetWallContact: needs a level-set body");
+  LevelSetContactResult result;
+  const Eigen::Vector3d& centre = body.pose.position_W;
+  const double centre_distance = wall.Proximity(centre).distance;
+  // Nodes lie within the bounding radius of the centre: a wall farther away cannot touch.
+  if (!(centre_distance > 0.0) || centre_distance >= body.shape->bounding_radius) {
+    records->clear();
+    return result;
+  }
+  const Eigen::Matrix3d rotation = body.pose.orientation_WB.toRotationMatrix();
+  const SurfaceNodes& nodes = body.shape->surface_nodes;
+  const LevelSetContactRule rule = settings.options.rule;
+  auto relative_velocity_at = [&](const Eigen::Vector3d& point) -> Eigen::Vector3d {
+    return PointVelocity(body, point) - wall.VelocityAt(point, time);
+  };
+  if (rule == LevelSetContactRule::kMaxPenetration) {
+    int deepest = -1;
+    double deepest_overlap = 0.0;
+    WallProximity deepest_proximity{};
+    for (size_t z = 0; z < nodes.size(); ++z) {
+      const Eigen::Vector3d node_W = centre + rotation * nodes.positions[z];
+      const WallProximity proximity = wall.Proximity(node_W);
+      if (-proximity.distance > deepest_overlap) {
+        deepest_overlap = -proximity.distance;
+        deepest_proximity = proximity;
+        deepest = static_cast<int>(z);
+      }
+    }
+    if (deepest < 0) {
+      records->clear();
+      return result;
+    }
+    if (records->size() != 1) records->assign(1, LevelSetContactRecord{});
+    LevelSetContactRecord& record = (*records)[0];
+    record.key = static_cast<uint64_t>(deepest);
+    EvaluatePoint(params, mass, dt, deepest_proximity.wall_point, deepest_proximity.normal,
+                  deepest_overlap, relative_velocity_at(deepest_proximity.wall_point), &record);
+  } else {
+    std::vector<LevelSetContactRecord>& fresh = FreshRecords();
+    size_t cursor = 0;
+    const bool weighted = rule == LevelSetContactRule::kAreaWeighted;
+    for (size_t z = 0; z < nodes.size(); ++z) {
+      const Eigen::Vector3d node_W = centre + rotation * nodes.positions[z];
+      const WallProximity proximity = wall.Proximity(node_W);
+      if (!(proximity.distance < 0.0)) continue;
+      LevelSetContactRecord record;
+      record.key = static_cast<uint64_t>(z);
+      record.history = MatchHistory(*records, record.key, &cursor);
+      // Only the body's surface is sampled against a wall, so the full area share applies.
+      EvaluatePoint(
+          weighted ? WeightedParameters(params, mass, nodes.areas[z] / settings.reference_area)
+                   : params,
+          mass, dt, proximity.wall_point, proximity.normal, -proximity.distance,
+          relative_velocity_at(proximity.wall_point), &record);
+      fresh.push_back(record);
+    }
+    records->swap(fresh);
+  }
+  for (const LevelSetContactRecord& record : *records) {
+    result.force += record.force;
+    result.torque_first += (record.point - centre).cross(record.force);
+    result.max_overlap = std::max(result.max_overlap, record.overlap);
+  }
+  result.touching = !records->empty();
+  return result;
+}
+
+void SwapLevelSetRecords(std::vector<LevelSetContactRecord>* records) {
+  for (LevelSetContactRecord& record : *records) {
+    record.key ^= kDirectionBit;
+    record.normal = -record.normal;
+    record.force = -record.force;
+    record.history.tangential_displacement = -record.history.tangential_displacement;
+    record.history.rolling_torque = -record.history.rolling_torque;
+  }
+  std::sort(records->begin(), records->end(),
+            [](const LevelSetContactRecord& a, const LevelSetContactRecord& b) {
+              return a.key < b.key;
+            });
+}
+
+}  // namespace granular

@@ -1,0 +1,62 @@
+load("//studies/common:golden.bzl", "study_golden_test")
+
+package(default_visibility = ["//visibility:public"])
+
+exports_files(glob(["configs/*.pbtxt", "golden/*.pbtxt"]))
+
+cc_library(
+    name = "drum_observables",
+    srcs = ["drum_observables.cc"],
+    hdrs = ["drum_observables.h"],
+    deps = [
+        "//analysis/coarse_grain",
+        "//analysis/fit:model_fits",
+        "//analysis/layers",
+        "//analysis/region",
+        "//analysis/repose:drum_surface",
+        "//analysis/table",
+        "//granular/common:constants",
+        "//granular/sim:study_runner",
+        "//proto:granular_cc_proto",
+        "@system_libs//:absl",
+        "@system_libs//:eigen",
+    ],
+)
+
+cc_binary(
+    name = "rotating_drum",
+    srcs = ["drum_main.cc"],
+    data = glob(["configs/*.pbtxt"]),
+    deps = [
+        ":drum_observables",
+        "//studies/common:study_main",
+    ],
+)
+
+sh_test(
+    name = "configs_up_to_date_test",
+    size = "small",
+    srcs = ["configs_up_to_date_test.sh"],
+    data = ["make_configs.py"] + glob(["configs/*.pbtxt"]),
+)
+
+cc_binary(
+    name = "drum_reanalyse",
+    srcs = ["drum_reanalyse_main.cc"],
+    deps = [
+        ":drum_observables",
+        "//granular/common:status_macros",
+        "//granular/io:hdf5_reader",
+        "//granular/sim:study_config",
+        "@system_libs//:absl",
+    ],
+)
+
+# ci golden: periodic slice at the Fig. 3.3(a) speed, ~2 min on one core (README.md).
+study_golden_test(
+    name = "rotating_drum_ci_golden_test",
+    size = "large",
+    binary = ":rotating_drum",
+    config = "configs/drum_periodic_w33.69_ci.pbtxt",
+    golden = "golden/drum_periodic_w33.69_ci.golden.pbtxt",
+)

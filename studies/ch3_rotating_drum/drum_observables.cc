@@ -1,0 +1,359 @@
+#include "studies/ch3_rotating_drum/drum_observables.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <optional>
+#include <vector>
+
+#include "Eigen/Geometry"
+#include "absl/strings/str_cat.h"
+#include "analysis/coarse_grain/coarse_grain.h"
+#include "analysis/fit/model_fits.h"
+#include "analysis/layers/layers.h"
+#include "analysis/region/region.h"
+#include "analysis/repose/drum_surface.h"
+#include "analysis/table/table.h"
+#include "granular/common/constants.h"
+
+namespace granular {
+namespace {
+
+using analysis::BoxFields;
+using analysis::DepthProfile;
+using analysis::WidthAverage;
+
+absl::StatusOr<double> Parameter(const proto::Study& study, const std::string& key) {
+  const auto it = study.analysis_parameters().find(key);
+  if (it == study.analysis_parameters().end()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("analysis_parameters[\"", key, "\"] is required by the drum analysis"));
+  }
+  return it->second;
+}
+
+double Mean(const std::vector<double>& v, size_t begin, size_t end) {
+  double sum = 0.0;
+  for (size_t k = begin; k < end; ++k) sum += v[k];
+  return end > begin ? sum / static_cast<double>(end - begin) : 0.0;
+}
+
+double StandardDeviation(const std::vector<double>& v) {
+  const double mean = Mean(v, 0, v.size());
+  double sum = 0.0;
+  for (double x : v) sum += (x - mean) * (x - mean);
+  return v.size() > 1 ? std::sqrt(sum / static_cast<double>(v.size() - 1)) : 0.0;
+}
+
+DepthProfile ProfileOf(const std::vector<WidthAverage>& rows, bool positive_only) {
+  DepthProfile profile;
+  for (const WidthAverage& row : rows) {
+    if (!row.mean.has_value()) continue;
+    if (positive_only && !(*row.mean > 0.0)) continue;
+    profile.depth.push_back(row.z);
+    profile.value.push_back(*row.mean);
+  }
+  return profile;
+}
+
+}  // namespace
+
+absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const RunRecord& record) {
+  DrumAnalysis out;
+  std::map<std::string, double>& s = out.scalars;
+  const double d = record.info.mean_diameter;
+
+  double values[11];
+  const char* keys[11] = {"sample_start_time_s",          "drum_radius_m",
+                          "bed_width_m",                  "analysis_origin_x_m",
+                          "grid_x_first_diameters",       "grid_x_last_diameters",
+                          "grid_depth_above_axis_diameters", "grid_max_depth_diameters",
+                          "box_length_y_diameters",       "surface_half_span_diameters",
+                          "paper_speed_deg_per_s"};
+  for (int k = 0; k < 11; ++k) {
+    absl::StatusOr<double> value = Parameter(study, keys[k]);
+    if (!value.ok()) return value.status();
+    values[k] = *value;
+  }
+  const double sample_start = values[0], drum_radius = values[1], bed_width = values[2];
+  const double origin_x = values[3];
+
+  // Drum rotation from the mantle wall; solid density from the free beads' material.
+  const proto::Wall* mantle = nullptr;
+  for (const proto::Wall& wall : study.walls())
+    if (wall.name() == "mantle") mantle = &wall;
+  if (mantle == nullptr || !mantle->has_rotation()) {
+    return absl::InvalidArgumentError("drum analysis: needs a rotating wall named \"mantle\"");
+  }
+  const proto::Vector3& axis_proto = mantle->rotation().axis();
+  const Eigen::Vector3d axis =
+      Eigen::Vector3d(axis_proto.x(), axis_proto.y(), axis_proto.z()).normalized();
+  const double omega = mantle->rotation().angular_speed_deg_per_s() * kDegreesToRadians;
+  double solid_density = 0.0;
+  for (const proto::ParticleSource& source : study.particles()) {
+    if (!source.has_lattice()) continue;
+    for (const proto::Material& material : study.materials())
+      if (material.name() == source.material()) solid_density = material.density_kg_per_m3();
+    break;
+  }
+  const Eigen::Vector3d gravity(study.gravity_m_per_s2().x(), study.gravity_m_per_s2().y(),
+                                study.gravity_m_per_s2().z());
+  const double g = gravity.norm();
+  s["drum_speed_deg_per_s"] = omega / kDegreesToRadians;
+  s["paper_speed_deg_per_s"] = values[10];
+  s["froude_number"] = omega * omega * drum_radius / g;
+  s["drum_diameter_diameters"] = 2.0 * drum_radius / d;
+
+  // 1. Sampling frames.
+  std::vector<const Snapshot*> frames;
+  for (const Snapshot& frame : record.frames)
+    if (frame.time >= sample_start - 0.5 * record.info.time_step) frames.push_back(&frame);
+  if (frames.size() < 4) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "drum analysis: ", frames.size(), " frames at t >= ", sample_start,
+        " s; need >= 4 (set output.frame_interval_s and frames_start_time_s)"));
+  }
+  s["sample_frames"] = static_cast<double>(frames.size());
+  s["sample_window_s"] = frames.back()->time - frames.front()->time;
+  int free_count = 0, fixed_count = 0;
+  for (uint8_t fixed : frames.back()->particles.is_fixed) (fixed ? fixed_count : free_count)++;
+  // Largest elastic-equivalent overlap |f_n|/k_n over the window, in mean radii: how far the
+  // softened scales are from the rigid limit during the flow (damping included in f_n, so this
+  // bounds the overlap from above for a closing contact).
+  double max_overlap = 0.0;
+  for (const Snapshot* frame : frames)
+    for (const Eigen::Vector3d& f : frame->contacts.normal_forces)
+      max_overlap = std::max(max_overlap, f.norm() / record.info.normal_stiffness);
+  s["max_overlap_in_window_over_mean_radius"] = max_overlap / (0.5 * d);
+  s["free_particles"] = free_count;
+  s["glued_particles"] = fixed_count;
+
+  // 2. Surface per frame.
+  analysis::DrumSurfaceOptions surface_options;
+  surface_options.axis_point_W = Eigen::Vector3d(origin_x, 0.0, 0.0);
+  surface_options.axis_W = axis;
+  surface_options.up_W = -gravity / g;
+  surface_options.mean_diameter = d;
+  surface_options.column_width = d;
+  surface_options.half_span = values[9] * d;
+  surface_options.drum_width = bed_width;
+  std::vector<double> angles, heights;
+  analysis::Table surface_table({"time_s", "surface_angle_deg", "surface_height_at_axis_m"});
+  Eigen::Vector3d horizontal = Eigen::Vector3d::Zero(), up = Eigen::Vector3d::Zero();
+  for (const Snapshot* frame : frames) {
+    absl::StatusOr<analysis::DrumSurface> surface =
+        analysis::DrumSurfaceLine(*frame, surface_options);
+    if (!surface.ok()) {
+      return absl::Status(surface.status().code(),
+                          absl::StrCat("drum analysis at t = ", frame->time, " s: ",
+                                       surface.status().message()));
+    }
+    angles.push_back(surface->angle / kDegreesToRadians);
+    heights.push_back(surface->height_at_axis);
+    horizontal = surface->horizontal_W;
+    up = surface->up_W;
+    surface_table.AddRow({frame->time, angles.back(), heights.back()});
+  }
+  out.surface_csv = surface_table.ToCsv();
+  const size_t half = angles.size() / 2;
+  const double angle_deg = Mean(angles, 0, angles.size());
+  s["surface_angle_deg"] = angle_deg;
+  s["surface_angle_sd_deg"] = StandardDeviation(angles);
+  s["surface_height_at_axis_diameters"] = Mean(heights, 0, heights.size()) / d;
+
+  // 3. Stationarity.
+  const double angle_drift = Mean(angles, half, angles.size()) - Mean(angles, 0, half);
+  std::vector<double> kinetic;
+  for (size_t k = 0; k < record.time_series.times.size(); ++k) {
+    if (record.time_series.times[k] >= sample_start - 0.5 * record.info.time_step) {
+      kinetic.push_back(record.time_series.samples[k][0] / std::max(free_count, 1));
+    }
+  }
+  const double kinetic_mean = Mean(kinetic, 0, kinetic.size());
+  const double kinetic_drift =
+      kinetic.size() >= 2 && kinetic_mean > 0.0
+          ? (Mean(kinetic, kinetic.size() / 2, kinetic.size()) - Mean(kinetic, 0, kinetic.size() / 2)) /
+                kinetic_mean
+          : 0.0;
+  s["surface_angle_drift_deg"] = angle_drift;
+  s["kinetic_energy_per_particle_j"] = kinetic_mean;
+  s["kinetic_energy_relative_drift"] = kinetic_drift;
+  s["stationary"] = std::abs(angle_drift) <= kMaxAngleDriftDeg &&
+                            std::abs(kinetic_drift) <= kMaxKineticEnergyDrift
+                        ? 1.0
+                        : 0.0;
+
+  // 4. Frame F: y downstream along the mean surface, z into the bed, turning with the drum.
+  analysis::DrumSurface mean_surface;
+  mean_surface.horizontal_W = horizontal;
+  mean_surface.up_W = up;
+  absl::StatusOr<analysis::Frame> frame = analysis::DrumCentreFrame(
+      mean_surface, angle_deg * kDegreesToRadians, surface_options.axis_point_W, omega * axis);
+  if (!frame.ok()) return frame.status();
+
+  // 5. Coarse-grained fields.
+  analysis::CoarseGrainGrid grid;
+  grid.frame = *frame;
+  for (int k = static_cast<int>(values[4]); k <= static_cast<int>(values[5]); ++k)
+    grid.x_values.push_back(k * d);
+  for (int k = -static_cast<int>(values[6]); k <= static_cast<int>(values[7]); ++k)
+    grid.z_values.push_back(k * d);
+  grid.y_center = 0.0;
+  grid.box_size = Eigen::Vector3d(2.0 * d, values[8] * d, 2.0 * d);
+  analysis::CoarseGrainOptions options;
+  options.mean_diameter = d;
+  options.solid_density = solid_density;
+  options.drum_angular_speed = omega;
+  absl::StatusOr<analysis::CoarseGrainAccumulator> accumulator =
+      analysis::CoarseGrainAccumulator::Create(grid, options);
+  if (!accumulator.ok()) return accumulator.status();
+  for (const Snapshot* snapshot : frames) {
+    const absl::Status status = accumulator->Add(*snapshot);
+    if (!status.ok()) return status;
+  }
+  absl::StatusOr<analysis::CoarseGrainedFields> fields = accumulator->Finish();
+  if (!fields.ok()) return fields.status();
+
+  auto average = [&](auto field) { return analysis::WidthAveraged(*fields, field); };
+  const std::vector<WidthAverage> speed = average([](const BoxFields& b) { return b.speed; });
+  const std::vector<WidthAverage> misalignment =
+      average([](const BoxFields& b) -> std::optional<double> {
+        if (!b.misalignment.has_value()) return std::nullopt;
+        return *b.misalignment / kDegreesToRadians;
+      });
+  const std::vector<WidthAverage> inertial =
+      average([](const BoxFields& b) { return b.inertial_number; });
+  const std::vector<WidthAverage> friction =
+      average([](const BoxFields& b) { return b.friction_ratio; });
+  const std::vector<WidthAverage> fraction =
+      average([](const BoxFields& b) { return b.volume_fraction; });
+  const std::vector<WidthAverage> deformation =
+      average([](const BoxFields& b) { return b.local_deformation; });
+  const std::vector<WidthAverage> pressure =
+      average([](const BoxFields& b) { return b.pressure; });
+  const std::vector<WidthAverage> coordination =
+      average([](const BoxFields& b) { return b.coordination_number; });
+  const std::vector<WidthAverage> fluctuation =
+      average([](const BoxFields& b) { return b.velocity_fluctuation; });
+
+  const double velocity_scale = std::sqrt(g * d);
+  analysis::Table profiles(
+      {"z_over_d", "speed_over_sqrt_gd", "speed_spread", "delta_theta_deg", "delta_theta_spread_deg",
+       "local_deformation", "inertial_number", "inertial_number_spread", "friction_ratio",
+       "friction_ratio_spread", "volume_fraction", "pressure_pa", "coordination_number",
+       "velocity_fluctuation_over_sqrt_gd"});
+  auto opt_scaled = [](const std::optional<double>& v, double scale) -> std::optional<double> {
+    if (!v.has_value()) return std::nullopt;
+    return *v / scale;
+  };
+  for (size_t k = 0; k < speed.size(); ++k) {
+    profiles.AddRow({speed[k].z / d, opt_scaled(speed[k].mean, velocity_scale),
+                     speed[k].spread / velocity_scale, misalignment[k].mean,
+                     misalignment[k].spread, deformation[k].mean, inertial[k].mean,
+                     inertial[k].spread, friction[k].mean, friction[k].spread, fraction[k].mean,
+                     pressure[k].mean, coordination[k].mean,
+                     opt_scaled(fluctuation[k].mean, velocity_scale)});
+  }
+  out.profiles_csv = profiles.ToCsv();
+  analysis::Table boxes({"x_over_d", "z_over_d", "inertial_number", "friction_ratio",
+                         "volume_fraction", "delta_theta_deg", "speed_over_sqrt_gd",
+                         "local_deformation", "pressure_pa"});
+  for (const BoxFields& b : fields->boxes) {
+    boxes.AddRow({b.x / d, b.z / d, b.inertial_number, b.friction_ratio, b.volume_fraction,
+                  opt_scaled(b.misalignment, kDegreesToRadians), opt_scaled(b.speed, velocity_scale),
+                  b.local_deformation, b.pressure});
+  }
+  out.boxes_csv = boxes.ToCsv();
+
+  // 6. Layers.
+  analysis::LayerProfiles layer_profiles;
+  layer_profiles.speed = ProfileOf(speed, /*positive_only=*/true);
+  layer_profiles.misalignment = ProfileOf(misalignment, false);
+  layer_profiles.inertial_number = ProfileOf(inertial, true);
+  layer_profiles.volume_fraction = ProfileOf(fraction, false);
+  // The layers start at the free surface (§3.4: "the first layer, from near the free surface");
+  // the dilute boxes above it carry a few grazing contacts whose δθ is noise.
+  const absl::StatusOr<double> surface_depth =
+      analysis::FreeSurfaceDepth(layer_profiles.volume_fraction);
+  if (surface_depth.ok()) {
+    for (DepthProfile* profile : {&layer_profiles.speed, &layer_profiles.misalignment,
+                                  &layer_profiles.inertial_number}) {
+      DepthProfile trimmed;
+      for (size_t k = 0; k < profile->depth.size(); ++k) {
+        if (profile->depth[k] < *surface_depth) continue;
+        trimmed.depth.push_back(profile->depth[k]);
+        trimmed.value.push_back(profile->value[k]);
+      }
+      *profile = std::move(trimmed);
+    }
+  }
+  // The exponential |v| fit starts at the free surface rather than at z_1 (AnalyseLayers'
+  // default): where the collisional layer is barely resolved, z_1 is noisy (0-8 d̄ at ci scale)
+  // and a fit started below the exponential's end would put z_th deep in the creep layer.
+  analysis::LayerOptions layer_options;
+  if (surface_depth.ok() && !layer_profiles.speed.depth.empty()) {
+    layer_options.velocity_fit_start = layer_profiles.speed.depth.front();
+  }
+  absl::StatusOr<analysis::LayerSummary> layers =
+      analysis::AnalyseLayers(layer_profiles, layer_options);
+  s["layers_found"] = layers.ok() ? 1.0 : 0.0;
+  if (!layers.ok()) {
+    std::fprintf(stderr, "drum analysis: no layers: %s\n",
+                 std::string(layers.status().message()).c_str());
+  }
+  std::optional<double> z_surf, z_th;
+  if (layers.ok()) {
+    s["z_1_diameters"] = layers->misalignment.z_1 / d;
+    s["z_2_diameters"] = layers->misalignment.z_2 / d;
+    s["z_3_diameters"] = layers->misalignment.z_3 / d;
+    s["delta_theta_plateau_deg"] = layers->misalignment.plateau_misalignment;
+    s["z_th_diameters"] = layers->velocity.z_th / d;
+    s["velocity_decay_length_diameters"] = layers->velocity.decay_length / d;
+    s["velocity_fit_points"] = layers->velocity.point_count;
+    z_th = layers->velocity.z_th;
+    if (layers->z_surf.has_value()) {
+      z_surf = *layers->z_surf;
+      s["z_surf_diameters"] = *layers->z_surf / d;
+      s["h_f_diameters"] = *layers->flow_thickness / d;
+    }
+    if (layers->inertial_number_at_z1.has_value())
+      s["inertial_number_at_z1"] = *layers->inertial_number_at_z1;
+    if (layers->inertial_number_at_zth.has_value()) {
+      s["inertial_number_at_zth"] = *layers->inertial_number_at_zth;
+      // I_th spans decades across flows (thesis: 1e-3 to 1e-2); compared in decades.
+      s["log10_inertial_number_at_zth"] = std::log10(*layers->inertial_number_at_zth);
+    }
+  }
+
+  // 7. μ(I) over the collisional and dense layers.
+  std::vector<double> fit_i, fit_mu;
+  for (size_t k = 0; k < inertial.size(); ++k) {
+    if (!inertial[k].mean.has_value() || !friction[k].mean.has_value()) continue;
+    const double z = inertial[k].z;
+    if (!z_th.has_value() || z > *z_th) continue;
+    if (z_surf.has_value() && z < *z_surf) continue;
+    if (!(*inertial[k].mean > 0.0) || *inertial[k].mean > kDiluteInertialNumber) continue;
+    fit_i.push_back(*inertial[k].mean);
+    fit_mu.push_back(*friction[k].mean);
+  }
+  s["mu_i_fit_points"] = static_cast<double>(fit_i.size());
+  absl::StatusOr<analysis::LinearMuIFit> linear = analysis::FitLinearMuI(fit_i, fit_mu);
+  absl::StatusOr<analysis::NonLinearMuIFit> nonlinear =
+      analysis::FitNonLinearMuI(fit_i, fit_mu, {}, kThesisI0);
+  s["mu_i_fit_found"] = linear.ok() && nonlinear.ok() ? 1.0 : 0.0;
+  if (linear.ok()) {
+    s["mu_s"] = linear->mu_s.value;
+    s["mu_s_error"] = linear->mu_s.standard_error;
+    s["mu_i_slope_b"] = linear->b.value;
+    s["mu_i_slope_b_error"] = linear->b.standard_error;
+  }
+  if (nonlinear.ok()) {
+    s["mu_1"] = nonlinear->mu_1.value;
+    s["mu_1_error"] = nonlinear->mu_1.standard_error;
+    s["mu_2"] = nonlinear->mu_2.value;
+    s["mu_2_error"] = nonlinear->mu_2.standard_error;
+  }
+  return out;
+}
+
+}  // namespace granular

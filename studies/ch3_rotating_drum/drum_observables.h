@@ -1,0 +1,58 @@
+// drum_observables.h -- what the rotating-drum study measures on its sampling window (thesis
+// §3.3-3.4, Figs. 3.3-3.5, App. C.2-C.3): the free-surface angle and its stationarity, the
+// coarse-grained flow field at the drum centre, the layer depths of the δθ(z) profile, and μ(I)
+// fits. SI units inside; scalars named with their unit (depths in mean diameters d̄, angles in
+// degrees, as the thesis plots them).
+//
+// PROCEDURE (every step is a library function under analysis/):
+//  1. Sampling frames: those at t >= analysis_parameters["sample_start_time_s"] (the config sets
+//     output.frames_start_time_s to the same time).
+//  2. Free surface per frame (analysis/repose:drum_surface) over |h| <= surface_half_span about
+//     the drum axis; θ_d = mean over frames.
+//  3. STATIONARITY: the window is split in halves; the run counts as stationary when the mean
+//     surface angle of the halves differs by <= kMaxAngleDriftDeg and the mean kinetic energy by
+//     <= kMaxKineticEnergyDrift (relative). Both drifts are reported; `stationary` is 1 or 0 (a
+//     non-stationary run is still analysed, and its golden would catch the change).
+//  4. Frame F (analysis/region): origin on the axis at analysis_origin_x_m, y downstream along
+//     the mean surface, z into the bed, rotating with the drum (velocities relative to it).
+//  5. Coarse-grained fields on the §3.3 grid (analysis/coarse_grain): x from grid_x_first to
+//     grid_x_last, z from −grid_depth_above_axis to grid_max_depth (all in d̄, step d̄), boxes
+//     2 d̄ × box_length_y × 2 d̄; drum-width averages.
+//  6. Layers (analysis/layers: AnalyseLayers) on the profiles below z_surf (φ = ½ max φ):
+//     z_surf, z_1, z_2, z_3, δθ plateau, z_th, λ (the |v| fit starts at z_surf, not z_1),
+//     h_f, I(z_1), I_th.
+//  7. μ(I) (analysis/fit:model_fits) on the width-averaged points with z_surf <= z <= z_th and
+//     0 < I <= kDiluteInertialNumber (the thesis's dilute-gas limit): linear μ_s + bI and
+//     non-linear with I_0 = 0.279 fixed.
+#ifndef STUDIES_CH3_ROTATING_DRUM_DRUM_OBSERVABLES_H_
+#define STUDIES_CH3_ROTATING_DRUM_DRUM_OBSERVABLES_H_
+
+#include <map>
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "granular/sim/study_runner.h"
+#include "proto/study.pb.h"
+
+namespace granular {
+
+inline constexpr double kMaxAngleDriftDeg = 1.0;
+inline constexpr double kMaxKineticEnergyDrift = 0.2;
+inline constexpr double kDiluteInertialNumber = 0.3;  // §3.4: above it, no μ(I)
+inline constexpr double kThesisI0 = 0.279;            // Fig. 3.5(a), held fixed
+
+struct DrumAnalysis {
+  std::map<std::string, double> scalars;
+  std::string profiles_csv;  // width-averaged profiles against z/d̄
+  std::string boxes_csv;     // every grid box: the μ(I), φ(I), δθ(I) point clouds
+  std::string surface_csv;   // surface angle and height per sampling frame
+};
+
+// Fails when a required analysis parameter is missing, there are fewer than 4 sampling frames,
+// or the surface cannot be found; layer or fit failures only leave their scalars out (and set
+// layers_found / mu_i_fit_found to 0).
+absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const RunRecord& record);
+
+}  // namespace granular
+
+#endif  // STUDIES_CH3_ROTATING_DRUM_DRUM_OBSERVABLES_H_

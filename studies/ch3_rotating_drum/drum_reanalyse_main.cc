@@ -1,0 +1,84 @@
+// Re-runs the drum analysis (drum_observables.h) on a finished run file, without simulating:
+//   bazel run //studies/ch3_rotating_drum:drum_reanalyse -- --run=/abs/out/run.h5 \
+//       [--config=/abs/other_analysis.pbtxt] [--tables_prefix=/abs/out/run]
+// The study (and its analysis_parameters) come from the run file's embedded config unless
+// --config is given, so analysis settings can be changed after the fact.
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include "absl/flags/flag.h"
+#include "absl/flags/parse.h"
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "granular/common/status_macros.h"
+#include "granular/io/hdf5_reader.h"
+#include "granular/sim/study_config.h"
+#include "studies/ch3_rotating_drum/drum_observables.h"
+
+ABSL_FLAG(std::string, run, "", "Run file (.h5) written by //studies/ch3_rotating_drum:rotating_drum.");
+ABSL_FLAG(std::string, config, "", "Study config to take the analysis parameters from; default: "
+                                   "the config embedded in the run file.");
+ABSL_FLAG(std::string, tables_prefix, "", "Write <prefix>.profiles.csv, .boxes.csv, .surface.csv.");
+
+namespace granular {
+namespace {
+
+absl::Status Reanalyse() {
+  ASSIGN_OR_RETURN(RunReader reader, RunReader::Open(absl::GetFlag(FLAGS_run)));
+  proto::Study study;
+  if (absl::GetFlag(FLAGS_config).empty()) {
+    ASSIGN_OR_RETURN(study, ParseStudy(reader.metadata().config_text, absl::GetFlag(FLAGS_run)));
+  } else {
+    ASSIGN_OR_RETURN(study, LoadStudy(absl::GetFlag(FLAGS_config)));
+  }
+  RunRecord record;
+  auto extra = [&](const std::string& key) -> absl::StatusOr<double> {
+    const auto it = reader.metadata().extra.find(key);
+    double value = 0.0;
+    if (it == reader.metadata().extra.end() || !absl::SimpleAtod(it->second, &value)) {
+      return absl::DataLossError(absl::StrCat(reader.path(), ": metadata lacks '", key, "'"));
+    }
+    return value;
+  };
+  ASSIGN_OR_RETURN(record.info.mean_diameter, extra("mean_diameter_m"));
+  ASSIGN_OR_RETURN(record.info.normal_stiffness, extra("normal_stiffness_n_per_m"));
+  ASSIGN_OR_RETURN(record.info.time_step, extra("time_step_s"));
+  for (int i = 0; i < reader.frame_count(); ++i) {
+    ASSIGN_OR_RETURN(Snapshot frame, reader.ReadFrame(i));
+    record.frames.push_back(std::move(frame));
+  }
+  ASSIGN_OR_RETURN(record.time_series.times, reader.ReadTimeSeries("time"));
+  ASSIGN_OR_RETURN(std::vector<double> kinetic, reader.ReadTimeSeries("kinetic_energy_j"));
+  for (double value : kinetic) record.time_series.samples.push_back({value});
+  record.time_series.names = {"kinetic_energy_j"};
+  ASSIGN_OR_RETURN(DrumAnalysis analysis, AnalyseDrumRun(study, record));
+  for (const auto& [name, value] : analysis.scalars) {
+    std::printf("  %-40s %.6g\n", name.c_str(), value);
+  }
+  const std::string prefix = absl::GetFlag(FLAGS_tables_prefix);
+  if (!prefix.empty()) {
+    for (const auto& [suffix, text] :
+         {std::pair<std::string, const std::string*>{"profiles.csv", &analysis.profiles_csv},
+          {"boxes.csv", &analysis.boxes_csv},
+          {"surface.csv", &analysis.surface_csv}}) {
+      std::ofstream file(absl::StrCat(prefix, ".", suffix));
+      file << *text;
+      if (!file.good()) return absl::UnavailableError(absl::StrCat("cannot write ", prefix, ".", suffix));
+    }
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+}  // namespace granular
+
+int main(int argc, char** argv) {
+  absl::ParseCommandLine(argc, argv);
+  const absl::Status status = granular::Reanalyse();
+  if (!status.ok()) {
+    std::fprintf(stderr, "error: %s\n", std::string(status.message()).c_str());
+    return 1;
+  }
+  return 0;
+}

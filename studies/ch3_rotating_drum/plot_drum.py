@@ -1,0 +1,84 @@
+#!/usr/bin/python3
+"""Fig. 3.3- and Fig. 3.5(a)-style plots of one drum run from the tables the study writes.
+
+    /usr/bin/python3 studies/ch3_rotating_drum/plot_drum.py out/ch3_rotating_drum/<stem>.h5
+
+Reads <stem>.profiles.csv and <stem>.boxes.csv beside the run file, the layer depths and fits
+from the run file's /results (h5py), and writes <stem>.profiles.png and <stem>.mu_i.png.
+"""
+import csv
+import sys
+
+import h5py
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+
+def read_csv(path):
+    rows = list(csv.DictReader(open(path)))
+    return {k: np.array([float(r[k]) if r[k] not in ("", "-") else np.nan for r in rows])
+            for k in rows[0]}
+
+
+def main(run):
+    stem = run[:-3] if run.endswith(".h5") else run
+    prof = read_csv(stem + ".profiles.csv")
+    boxes = read_csv(stem + ".boxes.csv")
+    with h5py.File(run, "r") as f:
+        res = {k: float(f["results"][k][()]) for k in f["results"]}
+    z = prof["z_over_d"]
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(5, 7), sharex=True)
+    top.semilogy(z, prof["speed_over_sqrt_gd"], "o", color="tab:red", ms=4)
+    if "velocity_decay_length_diameters" in res:
+        lam = res["velocity_decay_length_diameters"]
+        zz = np.linspace(res.get("z_1_diameters", z[0]), res["z_th_diameters"], 20)
+        i0 = np.nanargmin(np.abs(z - zz[0]))
+        top.semilogy(zz, prof["speed_over_sqrt_gd"][i0] * np.exp(-(zz - z[i0]) / lam), "k-")
+    top.set_ylabel(r"$|v|/\sqrt{g\bar d}$")
+    bottom.errorbar(z, prof["delta_theta_deg"], yerr=prof["delta_theta_spread_deg"], fmt="o",
+                    color="tab:blue", ms=4, label=r"$\delta\theta$ [deg]")
+    twin = bottom.twinx()
+    twin.semilogy(z, prof["local_deformation"], "s", color="tab:green", ms=3)
+    twin.axhline(1.0, color="tab:green", lw=0.8)
+    twin.set_ylabel(r"$|\dot\gamma^d|/2\Omega$", color="tab:green")
+    bottom.set_ylabel(r"$\delta\theta$ [deg]", color="tab:blue")
+    bottom.set_xlabel(r"$z/\bar d$")
+    for ax in (top, bottom):
+        for key, style in (("z_surf_diameters", ":"), ("z_1_diameters", "--"),
+                           ("z_2_diameters", "-."), ("z_th_diameters", "-"),
+                           ("z_3_diameters", "--")):
+            if key in res:
+                ax.axvline(res[key], color="grey", ls=style, lw=0.8)
+    top.set_title("%g°/s (thesis %g°/s), D = %g d̄" % (res["drum_speed_deg_per_s"],
+                                                       res["paper_speed_deg_per_s"],
+                                                       res["drum_diameter_diameters"]))
+    fig.tight_layout()
+    fig.savefig(stem + ".profiles.png", dpi=120)
+
+    fig, ax = plt.subplots(figsize=(5, 4))
+    ok = np.isfinite(boxes["inertial_number"]) & np.isfinite(boxes["friction_ratio"])
+    ax.semilogx(boxes["inertial_number"][ok], boxes["friction_ratio"][ok], ".", color="grey",
+                label="boxes")
+    ok = np.isfinite(prof["inertial_number"]) & np.isfinite(prof["friction_ratio"])
+    ax.semilogx(prof["inertial_number"][ok], prof["friction_ratio"][ok], "o", color="k",
+                label="width averages")
+    ii = np.logspace(-4, np.log10(0.3), 50)
+    ax.semilogx(ii, 0.4148 + 0.8628 * ii, "b-", lw=0.8, label="thesis linear")
+    ax.semilogx(ii, 0.4089 + (0.7643 - 0.4089) / (1 + 0.279 / ii), "b--", lw=0.8,
+                label="thesis non-linear")
+    if "mu_s" in res:
+        ax.semilogx(ii, res["mu_s"] + res["mu_i_slope_b"] * ii, "r-", lw=0.8, label="ours linear")
+    if "inertial_number_at_zth" in res:
+        ax.axvline(res["inertial_number_at_zth"], color="grey", ls="-", lw=0.8)
+    ax.set_xlabel("I")
+    ax.set_ylabel(r"$\mu$")
+    ax.set_ylim(0.2, 0.8)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(stem + ".mu_i.png", dpi=120)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1])

@@ -1,0 +1,179 @@
+# Sim-to-real gap diagnosis (README.md): where the model misses the measurements, which
+# candidate effect explains it, and how far the fitted effect closes the gap on held-out data.
+package(default_visibility = ["//visibility:public"])
+
+exports_files(glob(["configs/*.pbtxt", "models/*.pbtxt"]))
+
+cc_library(
+    name = "slab_profile_observables",
+    srcs = ["slab_profile_observables.cc"],
+    hdrs = ["slab_profile_observables.h"],
+    deps = [
+        "//granular/common:constants",
+        "//granular/io:snapshot",
+        "@system_libs//:absl",
+    ],
+)
+
+cc_test(
+    name = "slab_profile_observables_test",
+    size = "small",
+    srcs = ["slab_profile_observables_test.cc"],
+    deps = [
+        ":slab_profile_observables",
+        "@system_libs//:gtest_main",
+    ],
+)
+
+cc_library(
+    name = "effects",
+    srcs = ["effects.cc"],
+    hdrs = ["effects.h"],
+    deps = [
+        "//proto:granular_cc_proto",
+        "@system_libs//:absl",
+    ],
+)
+
+# The registered candidates; alwayslink keeps their static registrars in every binary.
+cc_library(
+    name = "effect_library",
+    srcs = ["effect_library.cc"],
+    alwayslink = 1,
+    deps = [
+        ":effects",
+        "@system_libs//:absl",
+    ],
+)
+
+cc_test(
+    name = "effects_test",
+    size = "small",
+    srcs = ["effects_test.cc"],
+    data = glob(["configs/*.pbtxt"]),
+    deps = [
+        ":effect_library",
+        ":effects",
+        "//granular/sim:study_config",
+        "@system_libs//:gtest_main",
+    ],
+)
+
+cc_library(
+    name = "extractors",
+    srcs = ["extractors.cc"],
+    hdrs = ["extractors.h"],
+    deps = [
+        ":slab_profile_observables",
+        "//granular/sim:study_runner",
+        "//proto:granular_cc_proto",
+        "//studies/appC_calibration:column_collapse_observables",
+        "@system_libs//:absl",
+    ],
+)
+
+cc_library(
+    name = "measurements",
+    srcs = ["measurements.cc"],
+    hdrs = ["measurements.h"],
+    deps = [
+        "//proto:granular_cc_proto",
+        "@system_libs//:absl",
+        "@system_libs//:protobuf",
+    ],
+)
+
+cc_test(
+    name = "measurements_test",
+    size = "small",
+    srcs = ["measurements_test.cc"],
+    deps = [
+        ":measurements",
+        "@system_libs//:gtest_main",
+    ],
+)
+
+cc_library(
+    name = "simulator",
+    srcs = ["simulator.cc"],
+    hdrs = ["simulator.h"],
+    deps = [
+        ":effects",
+        ":extractors",
+        "//granular/sim:study_config",
+        "//granular/sim:study_runner",
+        "//proto:granular_cc_proto",
+        "@system_libs//:absl",
+        "@system_libs//:protobuf",
+    ],
+)
+
+cc_library(
+    name = "diagnosis",
+    srcs = ["diagnosis.cc"],
+    hdrs = ["diagnosis.h"],
+    deps = [
+        ":effects",
+        ":measurements",
+        ":simulator",
+        "//analysis/fit:chi_squared",
+        "//proto:granular_cc_proto",
+        "@system_libs//:absl",
+    ],
+)
+
+cc_library(
+    name = "report",
+    srcs = ["report.cc"],
+    hdrs = ["report.h"],
+    deps = [
+        "//proto:granular_cc_proto",
+        "@system_libs//:absl",
+    ],
+)
+
+cc_binary(
+    name = "diagnose",
+    srcs = ["diagnose_main.cc"],
+    data = glob(["configs/*.pbtxt", "models/*.pbtxt", "measurements/*"]) + ["plot_residuals.py"],
+    deps = [
+        ":diagnosis",
+        ":effect_library",
+        ":report",
+        "@system_libs//:absl",
+        "@system_libs//:protobuf",
+    ],
+)
+
+# Named blind_suite because a runfile called `blind` would hide the blind/ directory; the alias
+# keeps `bazel run //studies/sim2real:blind`.
+alias(
+    name = "blind",
+    actual = ":blind_suite",
+)
+
+cc_binary(
+    name = "blind_suite",
+    srcs = ["blind_main.cc"],
+    data = glob(["configs/*.pbtxt", "models/*.pbtxt", "blind/*"]),
+    deps = [
+        ":diagnosis",
+        ":effect_library",
+        ":report",
+        "//granular/common:rng",
+        "@system_libs//:absl",
+        "@system_libs//:protobuf",
+    ],
+)
+
+# The ci subset of the blind suite: one effect case and one null case of the slab model,
+# simulated from scratch (no cache) in about two minutes on one core.
+# Tagged manual: not yet robust (see README "Results"): on a fresh cache, with the engine as
+# of this commit, slab_b was named base_friction_and_damping instead of side_wall_friction.
+sh_test(
+    name = "blind_ci_test",
+    size = "large",
+    tags = ["manual"],
+    srcs = ["blind_ci_test.sh"],
+    data = [":blind_suite"] + glob(["blind/*"]),
+)

@@ -1,0 +1,333 @@
+// The blind suite (studies/sim2real/README.md, "Blind verification").
+//
+//   bazel run //studies/sim2real:blind -- --generate   writes blind/*.csv, their sidecars,
+//                                                      blind/suite.pbtxt and blind/answer_key.pbtxt
+//   bazel run //studies/sim2real:blind                 diagnoses every case from its measurements
+//                                                      and model only, then scores with the key
+//
+// Truth data: the case's model with one effect at a value drawn from the effect's prior (or no
+// effect: a null case), run at seeds the diagnosis never uses, averaged, plus Gaussian noise;
+// the declared uncertainty is sqrt(σ_noise² + s²/runs), s the baseline seed-to-seed sd. Only the
+// scorer opens the answer key: Diagnose() sees the measurement set and the model.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "absl/flags/flag.h"
+#include "absl/flags/parse.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_split.h"
+#include "google/protobuf/text_format.h"
+#include "granular/common/rng.h"
+#include "studies/sim2real/diagnosis.h"
+#include "studies/sim2real/report.h"
+
+ABSL_FLAG(bool, generate, false, "Generate the blind cases (truth runs) instead of scoring.");
+ABSL_FLAG(std::string, cases, "", "Comma-separated case names to score (default: all).");
+ABSL_FLAG(std::string, cache_dir, "", "Run cache. Default: <workspace>/out/sim2real/cache.");
+ABSL_FLAG(int, threads, 1, "OpenMP threads per run.");
+ABSL_FLAG(bool, verbose, false, "Per-run lines and each case's full report.");
+ABSL_FLAG(std::string, report_dir, "", "Write each case's report and result here.");
+ABSL_FLAG(bool, require_pass, false, "Exit 1 unless every scored case is right (for tests).");
+
+namespace granular::sim2real {
+namespace {
+
+constexpr const char* kBlindDir = "studies/sim2real/blind";
+constexpr int kTruthRuns = 2;
+constexpr uint64_t kTruthFirstSeed = 1001;    // the diagnosis uses seeds from 1
+constexpr double kNoiseFractionOfSeedSd = 0.5;
+constexpr double kSigmaFloorInDiameters = 0.02;  // for rows with no seed scatter (bare floor)
+constexpr double kRecoverySigmas = 2.0;
+
+struct Recipe {
+  const char* name;
+  const char* model;
+  const char* effect;  // "" = null
+  uint64_t draw_seed;
+};
+
+// Effects whose prior ranges the two geometries can resolve (README: which are not).
+constexpr Recipe kRecipes[] = {
+    {"slab_a", "studies/sim2real/models/slab_collapse.pbtxt", "rolling_resistance", 11},
+    {"slab_b", "studies/sim2real/models/slab_collapse.pbtxt", "side_wall_friction", 12},
+    {"slab_c", "studies/sim2real/models/slab_collapse.pbtxt", "base_friction_and_damping", 13},
+    {"slab_d", "studies/sim2real/models/slab_collapse.pbtxt", "", 14},
+    {"slab_e", "studies/sim2real/models/slab_collapse.pbtxt", "polydispersity", 15},
+    {"heap_a", "studies/sim2real/models/heap.pbtxt", "restitution", 21},
+    {"heap_b", "studies/sim2real/models/heap.pbtxt", "", 22},
+    {"heap_c", "studies/sim2real/models/heap.pbtxt", "rolling_resistance", 23},
+    {"heap_d", "studies/sim2real/models/heap.pbtxt", "base_friction_and_damping", 24},
+    {"heap_e", "studies/sim2real/models/heap.pbtxt", "particle_friction", 25},
+};
+
+std::string Workspace() {
+  const char* w = std::getenv("BUILD_WORKSPACE_DIRECTORY");
+  return w ? w : ".";
+}
+
+// Measured rows of a model: per condition five scalars and the profile h(s) every 4 mm; the
+// first condition is the calibration split, the others validation.
+std::vector<Measurement> Layout(const Model& model) {
+  std::vector<Measurement> rows;
+  bool first = true;
+  for (const auto& c : model.spec.conditions()) {
+    const Split split = first ? Split::kCalibration : Split::kValidation;
+    first = false;
+    for (const char* name : {"angle_of_repose_deg", "pile_height_m", "runout_m",
+                             "center_of_mass_height_m", "center_of_mass_distance_m"}) {
+      Measurement m;
+      m.observable = name;
+      m.condition = c.label();
+      m.split = split;
+      rows.push_back(m);
+    }
+    for (double s = 0.002; s < 0.0301; s += 0.004) {
+      Measurement m;
+      m.observable = "profile_height_m";
+      m.condition = c.label();
+      m.has_coordinate = true;
+      m.coordinate = s;
+      m.split = split;
+      rows.push_back(m);
+    }
+  }
+  return rows;
+}
+
+absl::StatusOr<std::vector<std::vector<double>>> RunAll(Simulator& sim,
+                                                        const std::vector<Measurement>& rows,
+                                                        const EffectSetting& setting,
+                                                        uint64_t first_seed, int seeds) {
+  std::vector<std::vector<double>> out(seeds, std::vector<double>(rows.size()));
+  std::map<std::string, std::vector<int>> by_condition;
+  for (size_t i = 0; i < rows.size(); ++i) by_condition[rows[i].condition].push_back(i);
+  for (int k = 0; k < seeds; ++k) {
+    for (const auto& [condition, idx] : by_condition) {
+      std::vector<ObservableRequest> requests;
+      for (int i : idx) requests.push_back({rows[i].observable, rows[i].has_coordinate, rows[i].coordinate});
+      auto v = sim.Run(condition, setting, first_seed + k, requests);
+      if (!v.ok()) return v.status();
+      for (size_t j = 0; j < idx.size(); ++j) out[k][idx[j]] = (*v)[j];
+    }
+  }
+  return out;
+}
+
+std::string Sidecar(const std::string& name, const std::string& model) {
+  return absl::StrCat(
+      "name: \"", name, "\"\n",
+      "citation: \"synthetic blind case generated by //studies/sim2real:blind --generate\"\n",
+      "source: \"granular DEM truth model (effect and value in answer_key.pbtxt, scorer only)\"\n",
+      "description: \"model ", model, "; first condition = calibration, second = validation\"\n",
+      "observables { name: \"angle_of_repose_deg\" unit: \"deg\" description: \"flank angle, 20-80% of the height\" }\n"
+      "observables { name: \"pile_height_m\" unit: \"m\" }\n"
+      "observables { name: \"runout_m\" unit: \"m\" description: \"98th percentile of s + r\" }\n"
+      "observables { name: \"center_of_mass_height_m\" unit: \"m\" }\n"
+      "observables { name: \"center_of_mass_distance_m\" unit: \"m\" }\n"
+      "observables { name: \"profile_height_m\" unit: \"m\" coordinate_unit: \"m\" description: \"surface height at distance s from the back wall/axis\" }\n");
+}
+
+absl::Status Generate(const SimulatorOptions& sim_options) {
+  proto::BlindSuite suite;
+  proto::BlindAnswerKey key;
+  for (const Recipe& recipe : kRecipes) {
+    auto model = LoadModel(recipe.model);
+    if (!model.ok()) return model.status();
+    Simulator sim(*model, sim_options);
+    std::vector<Measurement> rows = Layout(*model);
+    auto baseline = RunAll(sim, rows, {}, model->first_seed, model->baseline_seeds);
+    if (!baseline.ok()) return baseline.status();
+    EffectSetting setting;
+    Rng rng(recipe.draw_seed);
+    proto::BlindAnswer* answer = key.add_answers();
+    answer->set_name(recipe.name);
+    answer->set_model(recipe.model);
+    answer->set_effect(recipe.effect);
+    if (*recipe.effect) {
+      setting.effect = EffectRegistry::Global().Find(recipe.effect);
+      if (setting.effect == nullptr) return absl::NotFoundError(recipe.effect);
+      for (const EffectParameter& p : setting.effect->parameters) {
+        setting.values.push_back(rng.Uniform(p.prior_min, p.prior_max));
+        answer->add_parameters(setting.values.back());
+      }
+    }
+    answer->set_truth_seed(kTruthFirstSeed);
+    answer->set_truth_runs(kTruthRuns);
+    answer->set_noise_fraction_of_seed_sd(kNoiseFractionOfSeedSd);
+    auto truth = RunAll(sim, rows, setting, kTruthFirstSeed, kTruthRuns);
+    if (!truth.ok()) return truth.status();
+    const double floor = kSigmaFloorInDiameters * 1.125e-3;
+    for (size_t i = 0; i < rows.size(); ++i) {
+      double mean = 0, sd = 0, t = 0;
+      for (const auto& r : *baseline) mean += r[i] / baseline->size();
+      for (const auto& r : *baseline) sd += (r[i] - mean) * (r[i] - mean);
+      sd = std::sqrt(sd / (baseline->size() - 1));
+      for (const auto& r : *truth) t += r[i] / truth->size();
+      if (rows[i].observable == "angle_of_repose_deg") sd = std::max(sd, 0.05);
+      else sd = std::max(sd, floor);
+      const double noise = kNoiseFractionOfSeedSd * sd;
+      rows[i].value = t + noise * rng.Normal();
+      rows[i].uncertainty = std::sqrt(noise * noise + sd * sd / kTruthRuns);
+    }
+    const std::string stem = absl::StrCat(kBlindDir, "/", recipe.name);
+    if (auto s = WriteText(absl::StrCat(Workspace(), "/", stem, ".csv"),
+                           absl::StrCat("# blind case ", recipe.name, " (generated; do not edit)\n",
+                                        FormatMeasurementCsv(rows)));
+        !s.ok())
+      return s;
+    if (auto s = WriteText(absl::StrCat(Workspace(), "/", stem, ".sidecar.pbtxt"),
+                           Sidecar(recipe.name, recipe.model));
+        !s.ok())
+      return s;
+    proto::BlindCase* c = suite.add_cases();
+    c->set_name(recipe.name);
+    c->set_model(recipe.model);
+    c->set_measurements(stem + ".csv");
+    std::fprintf(stderr, "generated %s\n", recipe.name);
+  }
+  std::string text;
+  google::protobuf::TextFormat::PrintToString(suite, &text);
+  if (auto s = WriteText(absl::StrCat(Workspace(), "/", kBlindDir, "/suite.pbtxt"),
+                         "# Blind cases: model + measurements only. Answers: answer_key.pbtxt (scorer only).\n" + text);
+      !s.ok())
+    return s;
+  google::protobuf::TextFormat::PrintToString(key, &text);
+  return WriteText(absl::StrCat(Workspace(), "/", kBlindDir, "/answer_key.pbtxt"),
+                   "# Answer key of the blind suite: read only by the scorer.\n" + text);
+}
+
+template <typename Message>
+absl::StatusOr<Message> ReadProto(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return absl::NotFoundError(absl::StrCat("cannot read ", path));
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  Message m;
+  if (!google::protobuf::TextFormat::ParseFromString(buffer.str(), &m))
+    return absl::InvalidArgumentError(absl::StrCat(path, ": parse error"));
+  return m;
+}
+
+absl::StatusOr<int> Score(const SimulatorOptions& sim_options) {
+  auto suite = ReadProto<proto::BlindSuite>(absl::StrCat(kBlindDir, "/suite.pbtxt"));
+  if (!suite.ok()) return suite.status();
+  std::set<std::string> wanted;
+  for (absl::string_view c : absl::StrSplit(absl::GetFlag(FLAGS_cases), ',', absl::SkipEmpty()))
+    wanted.insert(std::string(c));
+  // Diagnose every case first; the key is opened only afterwards.
+  std::vector<std::pair<proto::BlindCase, proto::DiagnosisResult>> results;
+  proto::CostSummary total;
+  for (const proto::BlindCase& c : suite->cases()) {
+    if (!wanted.empty() && wanted.count(c.name()) == 0) continue;
+    auto measurements = LoadMeasurements(c.measurements());
+    if (!measurements.ok()) return measurements.status();
+    auto model = LoadModel(c.model());
+    if (!model.ok()) return model.status();
+    Simulator sim(*model, sim_options);
+    auto result = Diagnose(*measurements, sim);
+    if (!result.ok()) return result.status();
+    result->set_measurements(c.measurements());
+    if (absl::GetFlag(FLAGS_verbose)) std::printf("---- %s\n%s\n", c.name().c_str(), FormatReport(*result).c_str());
+    if (!absl::GetFlag(FLAGS_report_dir).empty()) {
+      std::string text;
+      google::protobuf::TextFormat::PrintToString(*result, &text);
+      (void)WriteText(absl::StrCat(absl::GetFlag(FLAGS_report_dir), "/", c.name(), ".result.pbtxt"), text);
+      (void)WriteText(absl::StrCat(absl::GetFlag(FLAGS_report_dir), "/", c.name(), ".txt"), FormatReport(*result));
+    }
+    const auto& k = result->cost();
+    total.set_runs_simulated(total.runs_simulated() + k.runs_simulated());
+    total.set_runs_from_cache(total.runs_from_cache() + k.runs_from_cache());
+    total.set_particle_steps_simulated(total.particle_steps_simulated() + k.particle_steps_simulated());
+    total.set_particle_steps_total(total.particle_steps_total() + k.particle_steps_total());
+    total.set_wall_seconds(total.wall_seconds() + k.wall_seconds());
+    results.emplace_back(c, *result);
+  }
+  auto key = ReadProto<proto::BlindAnswerKey>(absl::StrCat(kBlindDir, "/answer_key.pbtxt"));
+  if (!key.ok()) return key.status();
+  std::map<std::string, proto::BlindAnswer> answers;
+  for (const auto& a : key->answers()) answers[a.name()] = a;
+  int top1 = 0, effect_cases = 0, null_ok = 0, null_cases = 0, recovered = 0;
+  double min_shrink = 1e300;
+  bool all_right = true;
+  std::printf("%-8s %-26s %-26s %-44s %-9s %8s %8s\n", "case", "truth", "named", "parameters (truth | fit ± s)",
+              "recovered", "val_ratio", "shrink");
+  for (const auto& [c, r] : results) {
+    const proto::BlindAnswer& a = answers.at(c.name());
+    std::string named = r.verdict() == proto::DiagnosisResult::ONE_EFFECT ? r.verdict_effect()
+                        : r.verdict() == proto::DiagnosisResult::NO_SIGNIFICANT_GAP ? "no significant gap"
+                                                                                    : "not explained";
+    std::string params = "-", rec = "-";
+    if (a.effect().empty()) {
+      ++null_cases;
+      const bool ok = r.verdict() == proto::DiagnosisResult::NO_SIGNIFICANT_GAP;
+      null_ok += ok;
+      all_right &= ok;
+    } else {
+      ++effect_cases;
+      const bool ok = r.verdict() == proto::DiagnosisResult::ONE_EFFECT && r.verdict_effect() == a.effect();
+      top1 += ok;
+      all_right &= ok;
+      if (ok) {
+        min_shrink = std::min(min_shrink, r.validation_shrink());
+        for (const auto& cand : r.candidates()) {
+          if (cand.effect() != a.effect()) continue;
+          bool within = true;
+          params.clear();
+          for (int j = 0; j < a.parameters_size(); ++j) {
+            within &= std::abs(cand.parameters(j) - a.parameters(j)) <= kRecoverySigmas * cand.parameter_sigmas(j);
+            absl::StrAppend(&params, absl::StrFormat("%s%.3g|%.3g±%.2g", j ? " " : "", a.parameters(j),
+                                                     cand.parameters(j), cand.parameter_sigmas(j)));
+          }
+          recovered += within;
+          rec = within ? "yes" : "no";
+        }
+      }
+    }
+    std::printf("%-8s %-26s %-26s %-44s %-9s %8.3f %7.1f%%\n", c.name().c_str(),
+                a.effect().empty() ? "(null)" : a.effect().c_str(), named.c_str(), params.c_str(),
+                rec.c_str(), r.validation_chi_squared_ratio(), 100.0 * r.validation_shrink());
+  }
+  std::printf("parameters recovered within %.0f reported sd: %d/%d correctly named\n", kRecoverySigmas,
+              recovered, top1);
+  std::printf("cost: %d runs simulated (%.3g particle-steps, %.0f s), %d from cache; %.3g particle-steps behind the results\n",
+              total.runs_simulated(), static_cast<double>(total.particle_steps_simulated()), total.wall_seconds(),
+              total.runs_from_cache(), static_cast<double>(total.particle_steps_total()));
+  std::printf("blind top1=%d/%d null_ok=%d/%d min_validation_shrink=%.3f\n", top1, effect_cases,
+              null_ok, null_cases, min_shrink > 1e299 ? 0.0 : min_shrink);
+  return all_right ? 0 : 1;
+}
+
+}  // namespace
+}  // namespace granular::sim2real
+
+int main(int argc, char** argv) {
+  absl::ParseCommandLine(argc, argv);
+  using namespace granular::sim2real;
+  SimulatorOptions options;
+  options.cache_dir = absl::GetFlag(FLAGS_cache_dir);
+  if (options.cache_dir.empty()) {
+    const char* tmp = std::getenv("TEST_TMPDIR");
+    options.cache_dir = tmp ? absl::StrCat(tmp, "/cache") : absl::StrCat(Workspace(), "/out/sim2real/cache");
+  }
+  options.threads = absl::GetFlag(FLAGS_threads);
+  options.verbose = absl::GetFlag(FLAGS_verbose);
+  if (absl::GetFlag(FLAGS_generate)) {
+    const absl::Status s = Generate(options);
+    if (!s.ok()) {
+      std::fprintf(stderr, "error: %s\n", std::string(s.message()).c_str());
+      return 1;
+    }
+    return 0;
+  }
+  auto rc = Score(options);
+  if (!rc.ok()) {
+    std::fprintf(stderr, "error: %s\n", std::string(rc.status().message()).c_str());
+    return 1;
+  }
+  return absl::GetFlag(FLAGS_require_pass) ? *rc : 0;
+}

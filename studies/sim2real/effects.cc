@@ -1,0 +1,122 @@
+#include "studies/sim2real/effects.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <set>
+
+#include "absl/strings/str_cat.h"
+
+namespace granular::sim2real {
+
+proto::EffectDeclaration EffectDefinition::Declaration() const {
+  proto::EffectDeclaration out;
+  out.set_name(name);
+  out.set_description(description);
+  out.set_available(available);
+  out.set_unavailable_reason(unavailable_reason);
+  for (const EffectParameter& p : parameters) {
+    proto::EffectParameterDeclaration* d = out.add_parameters();
+    d->set_name(p.name);
+    d->set_unit(p.unit);
+    d->set_prior_min(p.prior_min);
+    d->set_prior_max(p.prior_max);
+    for (const std::string& f : p.config_fields) d->add_config_fields(f);
+  }
+  return out;
+}
+
+EffectRegistry& EffectRegistry::Global() {
+  static EffectRegistry* registry = new EffectRegistry;
+  return *registry;
+}
+
+absl::Status EffectRegistry::Register(EffectDefinition effect) {
+  if (effect.name.empty()) return absl::InvalidArgumentError("effect: empty name");
+  if (effects_.count(effect.name) > 0) {
+    return absl::AlreadyExistsError(absl::StrCat("effect '", effect.name, "' registered twice"));
+  }
+  if (effect.parameters.empty()) {
+    return absl::InvalidArgumentError(absl::StrCat("effect '", effect.name, "': no parameters"));
+  }
+  for (const EffectParameter& p : effect.parameters) {
+    if (!(p.prior_max > p.prior_min)) {
+      return absl::InvalidArgumentError(absl::StrCat("effect '", effect.name, "' parameter '",
+                                                     p.name, "': prior [", p.prior_min, ", ",
+                                                     p.prior_max, "] is empty"));
+    }
+  }
+  if (effect.available && (!effect.baseline || !effect.applicable || !effect.apply)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("effect '", effect.name, "': available but baseline/applicable/apply unset"));
+  }
+  const std::string name = effect.name;
+  effects_.emplace(name, std::move(effect));
+  return absl::OkStatus();
+}
+
+const EffectDefinition* EffectRegistry::Find(const std::string& name) const {
+  const auto it = effects_.find(name);
+  return it == effects_.end() ? nullptr : &it->second;
+}
+
+std::vector<const EffectDefinition*> EffectRegistry::All() const {
+  std::vector<const EffectDefinition*> out;
+  for (const auto& [name, effect] : effects_) out.push_back(&effect);
+  return out;
+}
+
+proto::EffectLibrary EffectRegistry::Library() const {
+  proto::EffectLibrary library;
+  for (const auto& [name, effect] : effects_) *library.add_effects() = effect.Declaration();
+  return library;
+}
+
+EffectRegistrar::EffectRegistrar(EffectDefinition effect) {
+  const std::string name = effect.name;
+  const absl::Status status = EffectRegistry::Global().Register(std::move(effect));
+  if (!status.ok()) {
+    std::fprintf(stderr, "sim2real effect library: %s\n", status.ToString().c_str());
+    std::abort();
+  }
+}
+
+std::vector<std::string> FreeParticleMaterials(const proto::Study& study) {
+  std::set<std::string> names;
+  for (const proto::ParticleSource& s : study.particles())
+    if (!s.has_glued_layer()) names.insert(s.material());
+  return {names.begin(), names.end()};
+}
+
+std::vector<std::string> GluedParticleMaterials(const proto::Study& study) {
+  std::set<std::string> names;
+  for (const proto::ParticleSource& s : study.particles())
+    if (s.has_glued_layer()) names.insert(s.material());
+  return {names.begin(), names.end()};
+}
+
+namespace {
+bool SamePair(const proto::MaterialPair& pair, const std::string& a, const std::string& b) {
+  return (pair.first() == a && pair.second() == b) || (pair.first() == b && pair.second() == a);
+}
+}  // namespace
+
+proto::PairCoefficients* MutablePair(proto::Study* study, const std::string& a,
+                                     const std::string& b) {
+  proto::ContactLaw* law = study->mutable_contact();
+  for (proto::MaterialPair& pair : *law->mutable_pairs())
+    if (SamePair(pair, a, b)) return pair.mutable_coefficients();
+  proto::MaterialPair* pair = law->add_pairs();
+  pair->set_first(a);
+  pair->set_second(b);
+  *pair->mutable_coefficients() = law->default_pair();
+  return pair->mutable_coefficients();
+}
+
+const proto::PairCoefficients& Pair(const proto::Study& study, const std::string& a,
+                                    const std::string& b) {
+  for (const proto::MaterialPair& pair : study.contact().pairs())
+    if (SamePair(pair, a, b)) return pair.coefficients();
+  return study.contact().default_pair();
+}
+
+}  // namespace granular::sim2real

@@ -1,0 +1,58 @@
+#include "studies/sim2real/effects.h"
+
+#include "gtest/gtest.h"
+#include "granular/sim/study_config.h"
+
+namespace granular::sim2real {
+namespace {
+
+proto::Study Slab() {
+  auto study = LoadStudy("studies/sim2real/configs/slab_collapse.pbtxt");
+  EXPECT_TRUE(study.ok()) << study.status();
+  return *study;
+}
+
+TEST(EffectLibrary, DeclaresTheIssueCandidates) {
+  for (const char* name : {"rolling_resistance", "particle_shape", "side_wall_friction",
+                           "base_friction_and_damping", "polydispersity", "contact_stiffness",
+                           "restitution", "particle_friction"}) {
+    EXPECT_NE(EffectRegistry::Global().Find(name), nullptr) << name;
+  }
+  EXPECT_FALSE(EffectRegistry::Global().Find("particle_shape")->available);
+}
+
+// Every available effect: its baseline reads back what the config holds, and applying a prior
+// value and reading the baseline of the edited study returns that value (the edit lands in the
+// fields the effect declares), and the edited study stays valid.
+TEST(EffectLibrary, ApplyRoundTripsThroughBaseline) {
+  const proto::Study slab = Slab();
+  for (const EffectDefinition* e : EffectRegistry::Global().All()) {
+    if (!e->available) continue;
+    ASSERT_TRUE(e->applicable(slab).ok()) << e->name;
+    std::vector<double> values;
+    for (const EffectParameter& p : e->parameters) values.push_back(0.3 * p.prior_min + 0.7 * p.prior_max);
+    proto::Study edited = slab;
+    ASSERT_TRUE(e->apply(values, &edited).ok()) << e->name;
+    EXPECT_TRUE(ValidateStudy(edited).ok()) << e->name;
+    auto back = e->baseline(edited);
+    ASSERT_TRUE(back.ok()) << e->name;
+    for (size_t j = 0; j < values.size(); ++j) EXPECT_NEAR((*back)[j], values[j], 1e-12) << e->name;
+  }
+}
+
+TEST(EffectLibrary, SideWallFrictionNeedsStandingWalls) {
+  auto heap = LoadStudy("studies/sim2real/configs/heap.pbtxt");
+  ASSERT_TRUE(heap.ok());
+  EXPECT_FALSE(EffectRegistry::Global().Find("side_wall_friction")->applicable(*heap).ok());
+}
+
+TEST(EffectLibrary, ParticleFrictionLeavesWallPairsAlone) {
+  proto::Study slab = Slab();
+  const EffectDefinition* e = EffectRegistry::Global().Find("particle_friction");
+  ASSERT_TRUE(e->apply({0.7}, &slab).ok());
+  EXPECT_DOUBLE_EQ(Pair(slab, "glass", "glass").sliding_friction(), 0.7);
+  EXPECT_DOUBLE_EQ(Pair(slab, "glass", "side_glass").sliding_friction(), 0.1);
+}
+
+}  // namespace
+}  // namespace granular::sim2real

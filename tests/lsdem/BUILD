@@ -1,0 +1,42 @@
+# LS-DEM in the DEM stepping loop: analytic checks of level-set bodies (collisions against the
+# DEM sphere, free rigid rotors, statics, interlocking frames, determinism, restart).
+package(default_visibility = ["//visibility:private"])
+
+cc_library(
+    name = "lsdem_test_util",
+    testonly = True,
+    hdrs = ["lsdem_test_util.h"],
+    deps = [
+        "//granular/geometry:level_set_shape",
+        "//granular/geometry:shape_sources",
+        "//granular/sim:dem_system",
+        "//tests/dem:dem_test_util",
+        "@system_libs//:eigen",
+        "@system_libs//:gtest",
+    ],
+)
+
+[cc_test(
+    name = name,
+    size = "small",
+    srcs = [name + ".cc"],
+    deps = [
+        ":lsdem_test_util",
+        "//granular/geometry:level_set_shape",
+        "//granular/geometry:shape_library",
+        "//granular/geometry:shape_sources",
+        "//granular/common:rng",
+        "//granular/integrate:rigid_body",
+        "//granular/sim:checkpoint",
+        "//granular/sim:dem_system",
+        "//granular/sim:level_set_contacts",
+        "//tests/dem:dem_test_util",
+        "@system_libs//:eigen",
+        "@system_libs//:gtest_main",
+    ],
+) for name in [
+    "collision_test",
+    "free_rotor_test",
+    "resting_cube_test",
+    "determinism_test",
+]]
