@@ -57,11 +57,24 @@ absl::StatusOr<DrumCalibration> AnalyseDrumCalibration(const proto::Study& study
   analysis::DrumSurface axes;
   axes.up_W = (up - up.dot(axis) * axis).normalized();
   axes.horizontal_W = axes.up_W.cross(axis);
+  DrumCalibration out;
+  std::map<std::string, double>& s = out.scalars;
   analysis::ImageSpec camera;
   camera.center_W = axis_at_front;
   camera.column_axis_W = axes.horizontal_W;
   camera.up_axis_W = axes.up_W;
   camera.max_depth = kCameraDepthInDiameters * d;
+  // The thesis's 288 px (4 cm) image sees only the flat centre of a 277 mm drum. In a smaller
+  // drum the same image would reach the curved ends of the surface and the glued mantle, so the
+  // image is cut to the drum-surface span (surface_half_span_diameters, as in ch3) when that is
+  // smaller; the pixel size stays 0.1389 mm.
+  const auto span = parameters.find("surface_half_span_diameters");
+  if (span != parameters.end()) {
+    const int pixels = static_cast<int>(2.0 * span->second * d / camera.pixel_size);
+    camera.width_px = std::min(camera.width_px, pixels);
+    camera.height_px = std::min(camera.height_px, pixels);
+  }
+  s["camera_image_pixels"] = camera.width_px;
 
   std::vector<Snapshot> frames;
   for (const Snapshot& frame : record.frames)
@@ -70,8 +83,6 @@ absl::StatusOr<DrumCalibration> AnalyseDrumCalibration(const proto::Study& study
     return absl::FailedPreconditionError(
         absl::StrCat("drum calibration: ", frames.size(), " frames in the sampling window"));
   }
-  DrumCalibration out;
-  std::map<std::string, double>& s = out.scalars;
   analysis::Table angles({"time_s", "theta_d_deg", "columns_used"});
   double sum = 0.0, sum_squares = 0.0;
   for (const Snapshot& frame : frames) {

@@ -3,7 +3,8 @@
 //
 //  * θ_d: each sampling frame is rendered as the high-speed camera sees it (analysis/repose:
 //    dynamic_angle: 288 × 288 px at 0.1389 mm/px centred on the drum axis at the front glass,
-//    beads within 2 d̄ of the glass), binarised, the topmost filled pixel of each column taken
+//    beads within 2 d̄ of the glass; cut to 2 × surface_half_span when that is smaller, so a
+//    small drum's image sees only the flat centre as the thesis's does), binarised, the topmost filled pixel of each column taken
 //    as the surface and fitted by a line; θ_d = mean |angle| over frames, with its sd.
 //  * v_yw(z): in the frame at the drum centre with y along the mean image surface (θ_d), z into
 //    the bed, turning with the drum, the downstream velocity of the beads within 2 d̄ of the

@@ -119,6 +119,7 @@ cc_library(
         "//analysis/fit:chi_squared",
         "//proto:granular_cc_proto",
         "@system_libs//:absl",
+        "@system_libs//:eigen",
     ],
 )
 
@@ -166,14 +167,16 @@ cc_binary(
     ],
 )
 
-# The ci subset of the blind suite: one effect case and one null case of the slab model,
-# simulated from scratch (no cache) in about two minutes on one core.
-# Tagged manual: not yet robust (see README "Results"): on a fresh cache, with the engine as
-# of this commit, slab_b was named base_friction_and_damping instead of side_wall_friction.
+# The ci subset of the blind suite: one effect case and one null case of the slab model. The test
+# generates its truths itself (blind --generate into TEST_TMPDIR) and simulates from a clean cache
+# (TEST_TMPDIR/cache), so it is deterministic and cannot read runs of an older engine.
+# Still tagged manual: deterministic now (5.8 min on one core incl. generation), but it FAILS:
+# slab_b (side-wall friction 0.42) is named base_friction_and_damping (AIC 10.09 vs 10.31, both
+# confirmed by their own runs) — the two effects are not separated by these slab observables.
 sh_test(
     name = "blind_ci_test",
     size = "large",
     tags = ["manual"],
     srcs = ["blind_ci_test.sh"],
-    data = [":blind_suite"] + glob(["blind/*"]),
+    data = [":blind_suite"] + glob(["configs/*.pbtxt", "models/*.pbtxt"]),
 )

@@ -9,6 +9,8 @@
 // effect: a null case), run at seeds the diagnosis never uses, averaged, plus Gaussian noise;
 // the declared uncertainty is sqrt(σ_noise² + s²/runs), s the baseline seed-to-seed sd. Only the
 // scorer opens the answer key: Diagnose() sees the measurement set and the model.
+#include <sys/stat.h>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -33,6 +35,9 @@ ABSL_FLAG(int, threads, 1, "OpenMP threads per run.");
 ABSL_FLAG(bool, verbose, false, "Per-run lines and each case's full report.");
 ABSL_FLAG(std::string, report_dir, "", "Write each case's report and result here.");
 ABSL_FLAG(bool, require_pass, false, "Exit 1 unless every scored case is right (for tests).");
+ABSL_FLAG(std::string, blind_dir, "",
+          "Where --generate writes the cases and the scorer reads them. Default: the checked-in "
+          "studies/sim2real/blind (a test generates its own truths into TEST_TMPDIR).");
 
 namespace granular::sim2real {
 namespace {
@@ -64,6 +69,8 @@ constexpr Recipe kRecipes[] = {
     {"heap_d", "studies/sim2real/models/heap.pbtxt", "base_friction_and_damping", 24},
     {"heap_e", "studies/sim2real/models/heap.pbtxt", "particle_friction", 25},
 };
+
+void MakeDirectory(const std::string& path) { mkdir(path.c_str(), 0755); }
 
 std::string Workspace() {
   const char* w = std::getenv("BUILD_WORKSPACE_DIRECTORY");
@@ -132,10 +139,35 @@ std::string Sidecar(const std::string& name, const std::string& model) {
       "observables { name: \"profile_height_m\" unit: \"m\" coordinate_unit: \"m\" description: \"surface height at distance s from the back wall/axis\" }\n");
 }
 
+// Directory of the cases for writing (generate) and reading (score).
+std::string BlindDirForWriting() {
+  const std::string dir = absl::GetFlag(FLAGS_blind_dir);
+  return dir.empty() ? absl::StrCat(Workspace(), "/", kBlindDir) : dir;
+}
+std::string BlindDirForReading() {
+  const std::string dir = absl::GetFlag(FLAGS_blind_dir);
+  return dir.empty() ? kBlindDir : dir;
+}
+
+std::set<std::string> WantedCases() {
+  std::set<std::string> wanted;
+  for (absl::string_view c : absl::StrSplit(absl::GetFlag(FLAGS_cases), ',', absl::SkipEmpty()))
+    wanted.insert(std::string(c));
+  return wanted;
+}
+
 absl::Status Generate(const SimulatorOptions& sim_options) {
   proto::BlindSuite suite;
   proto::BlindAnswerKey key;
+  const std::set<std::string> wanted = WantedCases();
+  if (!wanted.empty() && absl::GetFlag(FLAGS_blind_dir).empty()) {
+    return absl::InvalidArgumentError(
+        "--generate --cases would drop the other cases from the checked-in suite; give --blind_dir");
+  }
+  const std::string out_dir = BlindDirForWriting();
+  MakeDirectory(out_dir);
   for (const Recipe& recipe : kRecipes) {
+    if (!wanted.empty() && wanted.count(recipe.name) == 0) continue;
     auto model = LoadModel(recipe.model);
     if (!model.ok()) return model.status();
     Simulator sim(*model, sim_options);
@@ -174,13 +206,14 @@ absl::Status Generate(const SimulatorOptions& sim_options) {
       rows[i].value = t + noise * rng.Normal();
       rows[i].uncertainty = std::sqrt(noise * noise + sd * sd / kTruthRuns);
     }
-    const std::string stem = absl::StrCat(kBlindDir, "/", recipe.name);
-    if (auto s = WriteText(absl::StrCat(Workspace(), "/", stem, ".csv"),
+    const std::string stem = absl::StrCat(BlindDirForReading(), "/", recipe.name);
+    const std::string out_stem = absl::StrCat(out_dir, "/", recipe.name);
+    if (auto s = WriteText(absl::StrCat(out_stem, ".csv"),
                            absl::StrCat("# blind case ", recipe.name, " (generated; do not edit)\n",
                                         FormatMeasurementCsv(rows)));
         !s.ok())
       return s;
-    if (auto s = WriteText(absl::StrCat(Workspace(), "/", stem, ".sidecar.pbtxt"),
+    if (auto s = WriteText(absl::StrCat(out_stem, ".sidecar.pbtxt"),
                            Sidecar(recipe.name, recipe.model));
         !s.ok())
       return s;
@@ -192,12 +225,12 @@ absl::Status Generate(const SimulatorOptions& sim_options) {
   }
   std::string text;
   google::protobuf::TextFormat::PrintToString(suite, &text);
-  if (auto s = WriteText(absl::StrCat(Workspace(), "/", kBlindDir, "/suite.pbtxt"),
+  if (auto s = WriteText(absl::StrCat(out_dir, "/suite.pbtxt"),
                          "# Blind cases: model + measurements only. Answers: answer_key.pbtxt (scorer only).\n" + text);
       !s.ok())
     return s;
   google::protobuf::TextFormat::PrintToString(key, &text);
-  return WriteText(absl::StrCat(Workspace(), "/", kBlindDir, "/answer_key.pbtxt"),
+  return WriteText(absl::StrCat(out_dir, "/answer_key.pbtxt"),
                    "# Answer key of the blind suite: read only by the scorer.\n" + text);
 }
 
@@ -214,11 +247,9 @@ absl::StatusOr<Message> ReadProto(const std::string& path) {
 }
 
 absl::StatusOr<int> Score(const SimulatorOptions& sim_options) {
-  auto suite = ReadProto<proto::BlindSuite>(absl::StrCat(kBlindDir, "/suite.pbtxt"));
+  auto suite = ReadProto<proto::BlindSuite>(absl::StrCat(BlindDirForReading(), "/suite.pbtxt"));
   if (!suite.ok()) return suite.status();
-  std::set<std::string> wanted;
-  for (absl::string_view c : absl::StrSplit(absl::GetFlag(FLAGS_cases), ',', absl::SkipEmpty()))
-    wanted.insert(std::string(c));
+  const std::set<std::string> wanted = WantedCases();
   // Diagnose every case first; the key is opened only afterwards.
   std::vector<std::pair<proto::BlindCase, proto::DiagnosisResult>> results;
   proto::CostSummary total;
@@ -247,7 +278,7 @@ absl::StatusOr<int> Score(const SimulatorOptions& sim_options) {
     total.set_wall_seconds(total.wall_seconds() + k.wall_seconds());
     results.emplace_back(c, *result);
   }
-  auto key = ReadProto<proto::BlindAnswerKey>(absl::StrCat(kBlindDir, "/answer_key.pbtxt"));
+  auto key = ReadProto<proto::BlindAnswerKey>(absl::StrCat(BlindDirForReading(), "/answer_key.pbtxt"));
   if (!key.ok()) return key.status();
   std::map<std::string, proto::BlindAnswer> answers;
   for (const auto& a : key->answers()) answers[a.name()] = a;

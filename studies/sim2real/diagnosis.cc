@@ -6,6 +6,8 @@
 #include <map>
 #include <numeric>
 
+#include "Eigen/Dense"
+
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
@@ -19,6 +21,15 @@ constexpr int kGridPointsPerAxis = 41;     // k >= 2: 41^k grid, then coordinate
 constexpr int kRefineRounds = 4;
 constexpr double kBoundFraction = 0.01;    // "at a bound": within 1 % of the hull's width
 constexpr double kAmbiguousDeltaAic = 2.0; // Burnham & Anderson: ΔAIC < 2 is no evidence
+// Sequential design: the best `kRefinedCandidates` candidates whose surrogate fit is consistent
+// are run at their fitted point (K seeds, calibration conditions), the run added to the
+// surrogate, and refitted, up to kMaxRefinements times or until the fit moves less than
+// kConvergedFraction of the hull width (and of half its σ) in every parameter.
+constexpr int kRefinedCandidates = 3;
+constexpr int kMaxRefinements = 3;
+constexpr double kConvergedFraction = 0.02;
+// Correlation length of the discrepancy correction, in hull widths.
+constexpr double kCorrectionLength = 0.25;
 
 // Rows grouped by condition, with their requests in the row order.
 struct ConditionRows {
@@ -65,15 +76,31 @@ std::array<double, 3> Lagrange(double x0, double xa, double xb, double x) {
           (x - x0) * (x - xa) / ((xb - x0) * (xb - xa))};
 }
 
+// A run point added by the sequential design: parameters, mean of `runs` seeds per row (NaN for
+// rows of conditions it did not run).
+struct RunPoint {
+  std::vector<double> p;
+  Predictions mean;
+  int runs = 0;
+};
+
 struct Surrogate {
   std::vector<double> p0, lo, hi;               // baseline and fit hull per parameter
   std::vector<std::array<double, 2>> design;    // two design points per parameter
   std::vector<std::array<Predictions, 2>> y;    // design means
   Predictions y0, seed_sd;
   int baseline_runs = 0, design_runs = 0;
+  // Discrepancy correction (a Gaussian process on the quadratic's misses at the run points,
+  // squared-exponential in hull-normalised parameters, noise s²/runs, amplitude per row the
+  // mean squared miss): it passes through the verified runs and, away from them, adds the
+  // misses seen so far to the variance, so surrogate error enters σ_p and the ranking.
+  std::vector<RunPoint> points;
+  std::vector<Eigen::MatrixXd> inverse;  // per row: (A K + N)^-1 over its points
+  std::vector<Eigen::VectorXd> alpha;    // per row: (A K + N)^-1 r
+  std::vector<std::vector<int>> used;    // per row: indices of points that ran it
+  Predictions amplitude2;
 
-  // Prediction and its variance per row at parameters p.
-  void Evaluate(const std::vector<double>& p, Predictions* mean, Predictions* variance) const {
+  void Quadratic(const std::vector<double>& p, Predictions* mean, Predictions* variance) const {
     const size_t n = y0.size();
     mean->assign(n, 0.0);
     variance->assign(n, 0.0);
@@ -92,6 +119,67 @@ struct Surrogate {
       }
       (*mean)[i] = m;
       (*variance)[i] = v * seed_sd[i] * seed_sd[i];
+    }
+  }
+
+  double Correlation(const std::vector<double>& a, const std::vector<double>& b) const {
+    double d2 = 0.0;
+    for (size_t j = 0; j < a.size(); ++j) {
+      const double width = hi[j] > lo[j] ? hi[j] - lo[j] : 1.0;
+      const double u = (a[j] - b[j]) / (kCorrectionLength * width);
+      d2 += u * u;
+    }
+    return std::exp(-0.5 * d2);
+  }
+
+  void AddPoint(RunPoint point) {
+    points.push_back(std::move(point));
+    const size_t n = y0.size();
+    inverse.assign(n, {});
+    alpha.assign(n, {});
+    used.assign(n, {});
+    amplitude2.assign(n, 0.0);
+    std::vector<Predictions> quad(points.size());
+    for (size_t a = 0; a < points.size(); ++a) {
+      Predictions v;
+      Quadratic(points[a].p, &quad[a], &v);
+    }
+    for (size_t i = 0; i < n; ++i) {
+      std::vector<int>& u = used[i];
+      for (size_t a = 0; a < points.size(); ++a)
+        if (std::isfinite(points[a].mean[i])) u.push_back(static_cast<int>(a));
+      if (u.empty()) continue;
+      Eigen::VectorXd r(u.size());
+      double sum2 = 0.0;
+      for (size_t a = 0; a < u.size(); ++a) {
+        r[a] = points[u[a]].mean[i] - quad[u[a]][i];
+        sum2 += r[a] * r[a];
+      }
+      const double noise_floor = seed_sd[i] * seed_sd[i] / baseline_runs;
+      amplitude2[i] = std::max(sum2 / u.size(), noise_floor);
+      Eigen::MatrixXd k(u.size(), u.size());
+      for (size_t a = 0; a < u.size(); ++a)
+        for (size_t b = 0; b < u.size(); ++b)
+          k(a, b) = amplitude2[i] * Correlation(points[u[a]].p, points[u[b]].p) +
+                    (a == b ? std::max(seed_sd[i] * seed_sd[i], 1e-30) / points[u[a]].runs : 0.0);
+      inverse[i] = k.inverse();
+      alpha[i] = inverse[i] * r;
+    }
+  }
+
+  // Prediction and its variance per row at parameters p.
+  void Evaluate(const std::vector<double>& p, Predictions* mean, Predictions* variance) const {
+    Quadratic(p, mean, variance);
+    if (points.empty()) return;
+    std::vector<double> corr(points.size());
+    for (size_t a = 0; a < points.size(); ++a) corr[a] = Correlation(p, points[a].p);
+    for (size_t i = 0; i < y0.size(); ++i) {
+      const std::vector<int>& u = used[i];
+      if (u.empty()) continue;
+      Eigen::VectorXd kv(u.size());
+      for (size_t a = 0; a < u.size(); ++a) kv[a] = amplitude2[i] * corr[u[a]];
+      (*mean)[i] += kv.dot(alpha[i]);
+      (*variance)[i] += std::max(0.0, amplitude2[i] - kv.dot(inverse[i] * kv));
     }
   }
 };
@@ -176,6 +264,67 @@ std::string FormatValues(const std::vector<std::string>& names, const std::vecto
   for (size_t j = 0; j < v.size(); ++j)
     parts.push_back(absl::StrFormat("%s = %.4g ± %.2g", names[j], v[j], sigma[j]));
   return absl::StrJoin(parts, ", ");
+}
+
+// Fits `sur` on the calibration split and fills the fit fields of `c` (parameters, σ from the
+// Δχ² = 1 profile, χ², AIC, BIC, p, pattern cosine, bound flags). Returns whether any parameter
+// sits at a bound.
+bool FitCandidate(const std::vector<Measurement>& rows, const Surrogate& sur, const Predictions& y0,
+                  const Predictions& sigma_total, double chi0, int n_cal,
+                  proto::CandidateResult* c) {
+  const int n_rows = static_cast<int>(rows.size());
+  const size_t k = sur.p0.size();
+  auto chi_of = [&](const std::vector<double>& p, Scored* scored) {
+    Scored local;
+    Scored& s = scored ? *scored : local;
+    sur.Evaluate(p, &s.mean, &s.variance);
+    double chi = 0.0;
+    for (int i = 0; i < n_rows; ++i) {
+      if (rows[i].split != Split::kCalibration) continue;
+      const double d = s.mean[i] - rows[i].value;
+      chi += d * d / (rows[i].uncertainty * rows[i].uncertainty + s.variance[i]);
+    }
+    s.chi_squared = chi;
+    return chi;
+  };
+  const auto f = [&](const std::vector<double>& p) { return chi_of(p, nullptr); };
+  const std::vector<double> best = Minimise(f, sur.lo, sur.hi);
+  Scored scored;
+  const double chi = chi_of(best, &scored);
+  c->clear_parameters();
+  c->clear_parameter_sigmas();
+  c->clear_at_bound();
+  bool any_bound = false;
+  for (size_t j = 0; j < k; ++j) {
+    // Δχ² = 1 profile along parameter j, the others at the optimum.
+    std::vector<double> trial = best;
+    double low = best[j], high = best[j];
+    const int steps = kGridPointsOneParameter;
+    const double step = (sur.hi[j] - sur.lo[j]) / (steps - 1);
+    for (trial[j] = best[j]; trial[j] >= sur.lo[j] && f(trial) <= chi + 1.0; trial[j] -= step) low = trial[j];
+    trial = best;
+    for (trial[j] = best[j]; trial[j] <= sur.hi[j] && f(trial) <= chi + 1.0; trial[j] += step) high = trial[j];
+    const bool at_bound = best[j] - sur.lo[j] < kBoundFraction * (sur.hi[j] - sur.lo[j]) ||
+                          sur.hi[j] - best[j] < kBoundFraction * (sur.hi[j] - sur.lo[j]);
+    any_bound |= at_bound;
+    c->add_parameters(best[j]);
+    c->add_parameter_sigmas(std::max(0.5 * (high - low), 0.5 * step));
+    c->add_at_bound(at_bound);
+  }
+  c->set_chi_squared(chi);
+  c->set_chi_squared_reduction(chi0 - chi);
+  c->set_aic(chi + 2.0 * k);
+  c->set_bic(chi + k * std::log(static_cast<double>(n_cal)));
+  c->set_p_value(analysis::ChiSquaredSurvival(chi, std::max<double>(1, n_cal - static_cast<int>(k))));
+  double rr = 0, ss = 0, rs = 0;
+  for (int i = 0; i < n_rows; ++i) {
+    if (rows[i].split != Split::kCalibration) continue;
+    const double r = (rows[i].value - y0[i]) / sigma_total[i];
+    const double s = (scored.mean[i] - y0[i]) / sigma_total[i];
+    rr += r * r, ss += s * s, rs += r * s;
+  }
+  c->set_pattern_cosine(rr > 0 && ss > 0 ? rs / std::sqrt(rr * ss) : 0.0);
+  return any_bound;
 }
 
 }  // namespace
@@ -314,83 +463,116 @@ absl::StatusOr<proto::DiagnosisResult> Diagnose(const MeasurementSet& measuremen
       }
     }
     if (!applicable) continue;
-    auto chi_of = [&](const std::vector<double>& p, Scored* scored) {
-      Scored local;
-      Scored& s = scored ? *scored : local;
-      sur.Evaluate(p, &s.mean, &s.variance);
-      double chi = 0.0;
-      for (int i = 0; i < n_rows; ++i) {
-        if (rows[i].split != Split::kCalibration) continue;
-        const double d = s.mean[i] - rows[i].value;
-        chi += d * d / (rows[i].uncertainty * rows[i].uncertainty + s.variance[i]);
-      }
-      s.chi_squared = chi;
-      return chi;
-    };
-    const auto f = [&](const std::vector<double>& p) { return chi_of(p, nullptr); };
-    const std::vector<double> best = Minimise(f, sur.lo, sur.hi);
-    Scored scored;
-    const double chi = chi_of(best, &scored);
-    std::vector<double> sigmas;
-    bool any_bound = false;
-    for (size_t j = 0; j < k; ++j) {
-      // Δχ² = 1 profile along parameter j, the others at the optimum.
-      std::vector<double> trial = best;
-      double low = best[j], high = best[j];
-      const int steps = kGridPointsOneParameter;
-      const double step = (sur.hi[j] - sur.lo[j]) / (steps - 1);
-      for (trial[j] = best[j]; trial[j] >= sur.lo[j] && f(trial) <= chi + 1.0; trial[j] -= step) low = trial[j];
-      trial = best;
-      for (trial[j] = best[j]; trial[j] <= sur.hi[j] && f(trial) <= chi + 1.0; trial[j] += step) high = trial[j];
-      sigmas.push_back(std::max(0.5 * (high - low), 0.5 * step));
-      const bool at_bound = best[j] - sur.lo[j] < kBoundFraction * (sur.hi[j] - sur.lo[j]) ||
-                            sur.hi[j] - best[j] < kBoundFraction * (sur.hi[j] - sur.lo[j]);
-      any_bound |= at_bound;
-      c->add_parameters(best[j]);
-      c->add_parameter_sigmas(sigmas.back());
-      c->add_at_bound(at_bound);
-    }
-    c->set_chi_squared(chi);
-    c->set_chi_squared_reduction(chi0 - chi);
-    c->set_aic(chi + 2.0 * k);
-    c->set_bic(chi + k * std::log(static_cast<double>(n_cal)));
-    c->set_p_value(analysis::ChiSquaredSurvival(chi, std::max<double>(1, n_cal - static_cast<int>(k))));
-    double rr = 0, ss = 0, rs = 0;
-    for (int i = 0; i < n_rows; ++i) {
-      if (rows[i].split != Split::kCalibration) continue;
-      const double r = (rows[i].value - y0[i]) / sigma_total[i];
-      const double s = (scored.mean[i] - y0[i]) / sigma_total[i];
-      rr += r * r, ss += s * s, rs += r * s;
-    }
-    c->set_pattern_cosine(rr > 0 && ss > 0 ? rs / std::sqrt(rr * ss) : 0.0);
-    std::vector<std::string> notes;
-    if (any_bound) notes.push_back("fit at a prior bound");
-    if (c->p_value() < options.alpha) {
-      notes.push_back(absl::StrFormat("cannot close the gap within its prior (chi2 = %.1f for %d points)",
-                                      chi, n_cal));
-    }
-    c->set_note(absl::StrJoin(notes, "; "));
+    FitCandidate(rows, sur, y0, sigma_total, chi0, n_cal, c);
+    c->set_surrogate_chi_squared(c->chi_squared());
     surrogates[effect->name] = std::move(sur);
+  }
+
+  // Sequential design (trust-region model management): run the best consistent candidates at
+  // their fitted point, add the runs to their surrogates, refit; the verified χ² is that of the
+  // runs at the last point, and a candidate whose own runs miss the data cannot be named.
+  std::map<std::string, ConditionRows> calibration_conditions;
+  for (const auto& [label, group] : by_condition)
+    for (int i : group.rows)
+      if (rows[i].split == Split::kCalibration) calibration_conditions[label] = group;
+  {
+    std::vector<proto::CandidateResult*> order;
+    for (proto::CandidateResult& c : *result.mutable_candidates())
+      if (c.available() && c.applicable() && c.p_value() >= options.alpha) order.push_back(&c);
+    std::sort(order.begin(), order.end(),
+              [](const auto* a, const auto* b) { return a->aic() < b->aic(); });
+    if (!gap) order.clear();  // nothing to explain: no refinement runs
+    if (order.size() > static_cast<size_t>(kRefinedCandidates)) order.resize(kRefinedCandidates);
+    for (proto::CandidateResult* c : order) {
+      const EffectDefinition* effect = EffectRegistry::Global().Find(c->effect());
+      Surrogate& sur = surrogates.at(c->effect());
+      int runs_added = 0;
+      for (int round = 0; round < kMaxRefinements; ++round) {
+        const std::vector<double> at(c->parameters().begin(), c->parameters().end());
+        auto runs = RunSeeds(simulator, calibration_conditions, n_rows, {effect, at},
+                             model.first_seed, K);
+        if (!runs.ok()) {
+          c->set_note(absl::StrCat(c->note(), c->note().empty() ? "" : "; ",
+                                   "refinement run failed: ", runs.status().message()));
+          break;
+        }
+        runs_added += K;
+        RunPoint point{at, Predictions(n_rows, std::nan("")), K};
+        const Predictions mean = Mean(*runs);
+        double verified = 0.0;
+        for (const auto& [label, group] : calibration_conditions) {
+          for (int i : group.rows) {
+            point.mean[i] = mean[i];
+            if (rows[i].split != Split::kCalibration) continue;
+            const double d = mean[i] - rows[i].value;
+            verified += d * d / (rows[i].uncertainty * rows[i].uncertainty + var0[i]);
+          }
+        }
+        c->set_verified(true);
+        c->set_verified_chi_squared(verified);
+        c->set_verified_p_value(analysis::ChiSquaredSurvival(
+            verified, std::max<double>(1, n_cal - c->parameters_size())));
+        c->clear_verified_parameters();
+        for (double v : at) c->add_verified_parameters(v);
+        sur.AddPoint(std::move(point));
+        FitCandidate(rows, sur, y0, sigma_total, chi0, n_cal, c);
+        bool converged = true;
+        for (int j = 0; j < c->parameters_size(); ++j) {
+          const double width = sur.hi[j] - sur.lo[j];
+          converged &= std::abs(c->parameters(j) - at[j]) <
+                       std::max(kConvergedFraction * width, 0.5 * c->parameter_sigmas(j));
+        }
+        if (converged) break;
+      }
+      c->set_refinement_runs(runs_added);
+    }
+  }
+  // Notes, once the fits are final.
+  for (proto::CandidateResult& c : *result.mutable_candidates()) {
+    if (!c.available() || !c.applicable()) continue;
+    std::vector<std::string> notes;
+    if (!c.note().empty()) notes.push_back(c.note());
+    bool any_bound = false;
+    for (bool b : c.at_bound()) any_bound |= b;
+    if (any_bound) notes.push_back("fit at a prior bound");
+    if (c.p_value() < options.alpha) {
+      notes.push_back(absl::StrFormat("cannot close the gap within its prior (chi2 = %.1f for %d points)",
+                                      c.chi_squared(), n_cal));
+    } else if (c.verified() && c.verified_p_value() < options.alpha) {
+      notes.push_back(absl::StrFormat(
+          "its own runs at the fit miss the data (verified chi2 = %.1f for %d points)",
+          c.verified_chi_squared(), n_cal));
+    }
+    c.set_note(absl::StrJoin(notes, "; "));
   }
 
   // Rank by AIC.
   std::vector<proto::CandidateResult*> ranked;
   for (proto::CandidateResult& c : *result.mutable_candidates())
     if (c.available() && c.applicable()) ranked.push_back(&c);
-  std::sort(ranked.begin(), ranked.end(),
-            [](const auto* a, const auto* b) { return a->aic() < b->aic(); });
+  // A candidate its own runs confirm ranks above any that is unverified or refuted (a candidate
+  // that cannot close the gap inside its prior loses to one that can), then by AIC.
+  const auto confirmed = [&](const proto::CandidateResult* c) {
+    return c->p_value() >= options.alpha && c->verified() &&
+           c->verified_p_value() >= options.alpha;
+  };
+  std::stable_sort(ranked.begin(), ranked.end(), [&](const auto* a, const auto* b) {
+    if (gap && confirmed(a) != confirmed(b)) return confirmed(a);
+    return a->aic() < b->aic();
+  });
   for (size_t r = 0; r < ranked.size(); ++r) ranked[r]->set_rank(static_cast<int>(r + 1));
 
   std::vector<std::string> unreachable;
   for (const proto::CandidateResult* c : ranked)
-    if (c->p_value() < options.alpha) unreachable.push_back(c->effect());
+    if (c->p_value() < options.alpha || (c->verified() && c->verified_p_value() < options.alpha))
+      unreachable.push_back(c->effect());
   const proto::CandidateResult* best = ranked.empty() ? nullptr : ranked.front();
   if (!gap) {
     result.set_verdict(proto::DiagnosisResult::NO_SIGNIFICANT_GAP);
     result.set_verdict_text(absl::StrFormat(
         "no significant gap: calibration chi2 = %.1f for %d points (p = %.3g >= %.0e)", chi0, n_cal,
         result.calibration_p_value(), options.alpha));
-  } else if (best != nullptr && best->p_value() >= options.alpha && best->aic() < chi0) {
+  } else if (best != nullptr && confirmed(best) && best->aic() < chi0) {
     result.set_verdict(proto::DiagnosisResult::ONE_EFFECT);
     result.set_verdict_effect(best->effect());
     std::vector<std::string> names(best->parameter_names().begin(), best->parameter_names().end());
@@ -400,7 +582,8 @@ absl::StatusOr<proto::DiagnosisResult> Diagnose(const MeasurementSet& measuremen
         "one effect: %s (%s); calibration chi2 %.1f -> %.1f for %d points (baseline p = %.2g)",
         best->effect(), FormatValues(names, values, sigmas), chi0, best->chi_squared(), n_cal,
         result.calibration_p_value());
-    if (ranked.size() > 1 && ranked[1]->aic() - best->aic() < kAmbiguousDeltaAic) {
+    if (ranked.size() > 1 && confirmed(ranked[1]) &&
+        ranked[1]->aic() - best->aic() < kAmbiguousDeltaAic) {
       absl::StrAppend(&text, absl::StrFormat("; runner-up %s within dAIC = %.1f (not distinguished "
                                              "by these data)",
                                              ranked[1]->effect(), ranked[1]->aic() - best->aic()));

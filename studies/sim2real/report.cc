@@ -35,10 +35,11 @@ std::string FormatReport(const proto::DiagnosisResult& r) {
                                         r.calibration_before().points(),
                                         r.calibration_before().chi_squared_per_dof(),
                                         r.calibration_p_value()));
-  absl::StrAppend(&out, "== (2) WHICH effect (fitted on the calibration split; ranked by AIC)\n");
-  absl::StrAppend(&out, absl::StrFormat("%4s %-26s %-40s %9s %9s %9s %9s %7s %8s  %s\n", "rank",
+  absl::StrAppend(&out, "== (2) WHICH effect (fitted on the calibration split; confirmed by their own runs first, then AIC;\n"
+                       "   vchi2 = chi2 of K runs at the last verified point, '-' = not refined)\n");
+  absl::StrAppend(&out, absl::StrFormat("%4s %-26s %-40s %9s %9s %9s %9s %7s %8s %9s  %s\n", "rank",
                                         "effect", "parameters", "chi2", "d_chi2", "AIC", "BIC",
-                                        "cos", "p", "note"));
+                                        "cos", "p", "vchi2", "note"));
   absl::StrAppend(&out, absl::StrFormat("%4s %-26s %-40s %9.2f %9s %9.2f %9.2f %7s %8.2g\n", "-",
                                         "(baseline)", "-", r.calibration_before().chi_squared(), "-",
                                         r.calibration_before().chi_squared(),
@@ -56,10 +57,12 @@ std::string FormatReport(const proto::DiagnosisResult& r) {
     for (int j = 0; j < c->parameters_size(); ++j)
       parts.push_back(absl::StrFormat("%s=%.4g±%.2g%s", c->parameter_names(j), c->parameters(j),
                                       c->parameter_sigmas(j), c->at_bound(j) ? "|" : ""));
-    absl::StrAppend(&out, absl::StrFormat("%4d %-26s %-40s %9.2f %9.2f %9.2f %9.2f %7.3f %8.2g  %s\n",
+    absl::StrAppend(&out, absl::StrFormat("%4d %-26s %-40s %9.2f %9.2f %9.2f %9.2f %7.3f %8.2g %9s  %s\n",
                                           c->rank(), c->effect(), absl::StrJoin(parts, " "),
                                           c->chi_squared(), c->chi_squared_reduction(), c->aic(),
-                                          c->bic(), c->pattern_cosine(), c->p_value(), c->note()));
+                                          c->bic(), c->pattern_cosine(), c->p_value(),
+                                          c->verified() ? absl::StrFormat("%.2f", c->verified_chi_squared()) : "-",
+                                          c->note()));
   }
   absl::StrAppend(&out, "verdict: ", r.verdict_text(), "\n\n");
   absl::StrAppend(&out, "== (3) HOW FAR: validation split\n");

@@ -63,18 +63,44 @@ absl::StatusOr<Surface> BuildSurface(const Snapshot& final, const SlabProfileOpt
   return surface;
 }
 
-}  // namespace
+// Height map: bins of d̄ along s (those of BuildSurface) and along y (over the free particles' y
+// range); each cell's top z + r − floor_z, 0 where empty.
+struct HeightMap {
+  int y_bins = 0;
+  std::vector<double> cells;  // s-major: cells[b * y_bins + c]
+};
 
-absl::StatusOr<std::map<std::string, double>> SlabScalarObservables(
-    const Snapshot& final, const SlabProfileOptions& options) {
-  auto free_or = FreeParticles(final);
-  if (!free_or.ok()) return free_or.status();
-  const std::vector<int>& free = *free_or;
-  auto surface_or = BuildSurface(final, options, free);
-  if (!surface_or.ok()) return surface_or.status();
-  const Surface& surface = *surface_or;
+HeightMap BuildHeightMap(const Snapshot& final, const SlabProfileOptions& options,
+                         const std::vector<int>& free, const Surface& silhouette) {
   const ParticleFrame& p = final.particles;
+  double y_low = 1e300, y_high = -1e300;
+  for (int i : free) {
+    y_low = std::min(y_low, p.positions[i].y());
+    y_high = std::max(y_high, p.positions[i].y());
+  }
+  const double w = silhouette.bin_width;
+  const int y_bins = std::max(1, static_cast<int>(std::floor((y_high - y_low) / w)) + 1);
+  const int s_bins = static_cast<int>(silhouette.top.size());
+  std::vector<double> cells(static_cast<size_t>(s_bins) * y_bins, 0.0);
+  for (int i : free) {
+    const double s = Distance(options, p.positions[i].x());
+    const int b = std::clamp(static_cast<int>((s - silhouette.low) / w), 0, s_bins - 1);
+    const int c = std::clamp(static_cast<int>((p.positions[i].y() - y_low) / w), 0, y_bins - 1);
+    double& top = cells[static_cast<size_t>(b) * y_bins + c];
+    top = std::max(top, p.positions[i].z() + p.radii[i] - options.floor_z);
+  }
+  return {y_bins, std::move(cells)};
+}
 
+Surface Strip(const HeightMap& map, const Surface& silhouette, int c) {
+  Surface strip = silhouette;
+  for (size_t b = 0; b < strip.top.size(); ++b) strip.top[b] = map.cells[b * map.y_bins + c];
+  return strip;
+}
+
+// atan(−slope) [deg] of the least-squares line through the bins beyond the crest whose surface
+// lies between kLowerFraction and kUpperFraction of the crest height.
+absl::StatusOr<double> FlankAngle(const Surface& surface) {
   const auto crest_it = std::max_element(surface.top.begin(), surface.top.end());
   const double height = *crest_it;
   const int crest = static_cast<int>(crest_it - surface.top.begin());
@@ -99,6 +125,36 @@ absl::StatusOr<std::map<std::string, double>> SlabScalarObservables(
     sxz += xs[k] * zs[k];
   }
   const double slope = (n * sxz - sx * sz) / (n * sxx - sx * sx);
+  return std::atan(std::max(0.0, -slope)) / kDegreesToRadians;
+}
+
+}  // namespace
+
+absl::StatusOr<std::map<std::string, double>> SlabScalarObservables(
+    const Snapshot& final, const SlabProfileOptions& options) {
+  auto free_or = FreeParticles(final);
+  if (!free_or.ok()) return free_or.status();
+  const std::vector<int>& free = *free_or;
+  auto surface_or = BuildSurface(final, options, free);
+  if (!surface_or.ok()) return surface_or.status();
+  const Surface& surface = *surface_or;
+  const ParticleFrame& p = final.particles;
+
+  const double height = *std::max_element(surface.top.begin(), surface.top.end());
+  auto silhouette_angle = FlankAngle(surface);
+  if (!silhouette_angle.ok()) return silhouette_angle.status();
+  const HeightMap map = BuildHeightMap(final, options, free, surface);
+  // Per y strip (one grain wide: a meridian profile, as a photograph of a free-standing pile
+  // shows), then the mean over the strips that have a flank.
+  double strip_sum = 0.0;
+  int strips = 0;
+  for (int c = 0; c < map.y_bins; ++c) {
+    auto a = FlankAngle(Strip(map, surface, c));
+    if (!a.ok()) continue;
+    strip_sum += *a;
+    ++strips;
+  }
+  if (strips == 0) return absl::FailedPreconditionError("slab profile: no y strip has a flank");
 
   std::vector<double> reach;
   double com_height = 0.0, com_distance = 0.0;
@@ -113,7 +169,8 @@ absl::StatusOr<std::map<std::string, double>> SlabScalarObservables(
       std::min(reach.size() - 1, static_cast<size_t>(kRunoutQuantile * (reach.size() - 1) + 0.5));
 
   std::map<std::string, double> result;
-  result["angle_of_repose_deg"] = std::atan(std::max(0.0, -slope)) / kDegreesToRadians;
+  result["angle_of_repose_deg"] = strip_sum / strips;
+  result["angle_of_repose_silhouette_deg"] = *silhouette_angle;
   result["pile_height_m"] = height;
   result["runout_m"] = reach[quantile_index];
   result["center_of_mass_height_m"] = com_height / free.size();

@@ -7,9 +7,17 @@
 // The surface is the top z + r − floor_z of the highest free particle in bins of width d̄ along s
 // (every y folded in: a side view). With H the highest bin,
 //   profile_height_m(s0)        mean surface over the bins whose centres lie within ±d̄ of s0;
-//   angle_of_repose_deg         atan(−slope) of a straight line through the bins beyond the
-//                               crest whose surface lies between 20 % and 80 % of H (as
-//                               ColumnCollapseObservables: drops the crest and the toe);
+//   angle_of_repose_deg         per y strip one grain wide (cells of d̄ × d̄ in (s, y), each the
+//                               top of its highest free particle): atan(−slope) of the straight
+//                               line through the strip's bins beyond its crest whose surface lies
+//                               between 20 % and 80 % of the strip's crest height (drops the
+//                               crest and the toe, as ColumnCollapseObservables); the mean over
+//                               the strips. Each strip is a meridian profile, what a photograph
+//                               of a free pile shows; averaging the strips halves the seed
+//                               scatter of these small piles (README, "Angle rule");
+//   angle_of_repose_silhouette_deg  the same fit to the side-view envelope (max over all y): the
+//                               rule before; biased low here (the max over ~5 strips of the sparse
+//                               toe flattens the lower flank);
 //   pile_height_m               H;
 //   runout_m                    the 98th percentile of s + r over free particles (a robust front:
 //                               the farthest single grain is a lone rebounder);
