@@ -52,3 +52,17 @@ sh_test(
         "//studies/appC_calibration:column_collapse",
     ],
 )
+
+cc_test(
+    name = "guard_test",
+    size = "small",
+    srcs = ["guard_test.cc"],
+    data = ["configs/tiny_collapse.pbtxt"],
+    deps = [
+        "//granular/sim:dem_system",
+        "//granular/sim:study_config",
+        "//granular/sim:study_runner",
+        "//tests/dem:dem_test_util",
+        "@system_libs//:gtest_main",
+    ],
+)
