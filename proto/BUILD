@@ -11,6 +11,7 @@ PROTOS = [
     "golden",
     "shapes",
     "sim2real",
+    "mesh_dependency",
 ]
 
 proto_library(

@@ -8,6 +8,11 @@ bazel build //studies/...
   --output_dir=out/goldens \
   --tolerances=studies/appC_calibration/golden/column_collapse_ci.tolerances.pbtxt \
   --write_golden="$PWD/studies/appC_calibration/golden/column_collapse_ci.golden.pbtxt"
+./bazel-bin/studies/appA_mesh_dependency/mesh_dependency_main \
+  --config=studies/appA_mesh_dependency/configs/mesh_dependency_ci.pbtxt \
+  --output_dir=out/goldens \
+  --tolerances=studies/appA_mesh_dependency/golden/mesh_dependency_ci.tolerances.pbtxt \
+  --write_golden="$PWD/studies/appA_mesh_dependency/golden/mesh_dependency_ci.golden.pbtxt"
 ./bazel-bin/studies/ch3_rotating_drum/rotating_drum \
   --config=studies/ch3_rotating_drum/configs/drum_periodic_w33.69_ci.pbtxt \
   --output_dir=out/goldens --threads=1 \

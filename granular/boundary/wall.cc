@@ -34,12 +34,21 @@ Wall Wall::CylinderInside(const Eigen::Vector3d& axis_point, const Eigen::Vector
   return wall;
 }
 
+Eigen::Vector3d Wall::MovedPoint(const Eigen::Vector3d& x0, double time) const {
+  Eigen::Vector3d x = x0;
+  if (has_rotation_) x = rotation_.center + rotation_.RotationAt(time) * (x0 - rotation_.center);
+  if (has_translation_) x += translation_.DisplacementAt(time);
+  return x;
+}
+
 void Wall::UpdatePose(double time) {
-  if (!has_rotation_) return;
-  const Eigen::Matrix3d rotation = rotation_.RotationAt(time);
-  point_ = rotation_.center + rotation * (point0_ - rotation_.center);
-  normal_ = rotation * normal0_;
-  edge_ = rotation * edge0_;
+  if (!has_rotation_ && !has_translation_) return;
+  point_ = MovedPoint(point0_, time);
+  if (has_rotation_) {
+    const Eigen::Matrix3d rotation = rotation_.RotationAt(time);
+    normal_ = rotation * normal0_;
+    edge_ = rotation * edge0_;
+  }
 }
 
 WallProximity Wall::Proximity(const Eigen::Vector3d& x) const {
@@ -92,8 +101,14 @@ Eigen::Vector3d Wall::AngularVelocity(double time) const {
 }
 
 Eigen::Vector3d Wall::VelocityAt(const Eigen::Vector3d& x, double time) const {
-  if (!has_rotation_) return Eigen::Vector3d::Zero();
-  return AngularVelocity(time).cross(x - rotation_.center);
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  if (has_translation_) velocity = translation_.VelocityAt(time);
+  if (!has_rotation_) return velocity;
+  // The rotation centre travels with the translation: x − c(t), c(t) = c + displacement.
+  const Eigen::Vector3d center =
+      has_translation_ ? Eigen::Vector3d(rotation_.center + translation_.DisplacementAt(time))
+                       : rotation_.center;
+  return velocity + AngularVelocity(time).cross(x - center);
 }
 
 }  // namespace granular

@@ -27,6 +27,22 @@ struct PrescribedRotationMotion {
   }
 };
 
+// Translation at a constant velocity from `start_time` (a displacement-controlled platen, thesis
+// Appendix A): the wall is displaced by velocity (t − start_time) for t > start_time. Combined
+// with a rotation, the wall is first turned about the rotation's (fixed) centre, then translated.
+struct PrescribedTranslationMotion {
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // [m/s]
+  double start_time = 0.0;                              // [s]
+
+  Eigen::Vector3d DisplacementAt(double time) const {
+    return time > start_time ? Eigen::Vector3d(velocity * (time - start_time))
+                             : Eigen::Vector3d::Zero();
+  }
+  Eigen::Vector3d VelocityAt(double time) const {
+    return time >= start_time ? velocity : Eigen::Vector3d::Zero();
+  }
+};
+
 // Where a sphere centre stands relative to a wall.
 struct WallProximity {
   double distance;              // centre to surface along `normal` [m]
@@ -49,7 +65,16 @@ class Wall {
   bool has_rotation() const { return has_rotation_; }
   const PrescribedRotationMotion& rotation() const { return rotation_; }
 
-  // Moves the wall to its pose at `time` (walls without rotation stay put).
+  void set_translation(const PrescribedTranslationMotion& motion) {
+    translation_ = motion;
+    has_translation_ = true;
+  }
+  bool has_translation() const { return has_translation_; }
+  const PrescribedTranslationMotion& translation() const { return translation_; }
+  // Where the prescribed motion takes a point that was at `x0` at time 0 [m].
+  Eigen::Vector3d MovedPoint(const Eigen::Vector3d& x0, double time) const;
+
+  // Moves the wall to its pose at `time` (walls without prescribed motion stay put).
   void UpdatePose(double time);
 
   // Proximity of a point to the wall in its current pose.
@@ -69,6 +94,8 @@ class Wall {
   double half_length_ = 0.0, half_width_ = 0.0, radius_ = 0.0;
   PrescribedRotationMotion rotation_;
   bool has_rotation_ = false;
+  PrescribedTranslationMotion translation_;
+  bool has_translation_ = false;
 };
 
 }  // namespace granular

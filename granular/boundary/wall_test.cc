@@ -54,5 +54,44 @@ TEST(WallTest, RotatingPlaneFollowsPrescribedAngle) {
   EXPECT_NEAR(p.distance, 2e-3, 1e-15);
 }
 
+// A translating plane: displacement v (t − t0) after the start, zero before; the material
+// velocity is v everywhere (exact kinematics, so only rounding of O(1e-3 m) values remains).
+TEST(WallTest, TranslatingPlaneMovesAtPrescribedVelocity) {
+  Wall wall = Wall::Plane(Eigen::Vector3d(0, 2e-3, 0), -Eigen::Vector3d::UnitY());
+  PrescribedTranslationMotion motion;
+  motion.velocity = Eigen::Vector3d(0, -1e-3, 0);  // [m/s]
+  motion.start_time = 0.5;                          // [s]
+  wall.set_translation(motion);
+  const Eigen::Vector3d x(1e-3, 0.5e-3, 0);
+  wall.UpdatePose(0.25);
+  EXPECT_NEAR(wall.Proximity(x).distance, 1.5e-3, kTolerance);
+  EXPECT_NEAR(wall.VelocityAt(x, 0.25).norm(), 0.0, kTolerance);
+  wall.UpdatePose(1.5);  // moved down by 1 mm
+  EXPECT_NEAR(wall.Proximity(x).distance, 0.5e-3, kTolerance);
+  EXPECT_NEAR((wall.VelocityAt(x, 1.5) - motion.velocity).norm(), 0.0, kTolerance);
+  EXPECT_NEAR((wall.Proximity(x).normal + Eigen::Vector3d::UnitY()).norm(), 0.0, kTolerance);
+}
+
+// Rotation and translation together: a material point follows x(t) = c + R(t)(x0 − c) + v t,
+// so its velocity is v + ω × (x − c − v t); checked against a central difference of MovedPoint
+// (step 1e-6 s: truncation O(ω³ |x| dt²) ~ 1e-15 m/s).
+TEST(WallTest, RotatingAndTranslatingVelocityMatchesMotion) {
+  Wall wall = Wall::Plane(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ());
+  PrescribedRotationMotion rotation;
+  rotation.center = Eigen::Vector3d(1e-3, 0, 0);
+  rotation.axis = Eigen::Vector3d::UnitZ();
+  rotation.angular_speed = 2.0;  // [rad/s]
+  wall.set_rotation(rotation);
+  PrescribedTranslationMotion translation;
+  translation.velocity = Eigen::Vector3d(3e-3, -1e-3, 2e-3);
+  wall.set_translation(translation);
+  const Eigen::Vector3d x0(2e-3, 1e-3, 0);
+  const double t = 0.3, dt = 1e-6;
+  const Eigen::Vector3d x = wall.MovedPoint(x0, t);
+  const Eigen::Vector3d numeric =
+      (wall.MovedPoint(x0, t + dt) - wall.MovedPoint(x0, t - dt)) / (2.0 * dt);
+  EXPECT_NEAR((wall.VelocityAt(x, t) - numeric).norm(), 0.0, 1e-9);
+}
+
 }  // namespace
 }  // namespace granular

@@ -472,6 +472,12 @@ absl::StatusOr<BuiltSystem> BuildSystem(const proto::Study& study, const std::st
       motion.start_time = spec.rotation().start_time_s();
       entry.geometry.set_rotation(motion);
     }
+    if (spec.has_translation()) {
+      PrescribedTranslationMotion motion;
+      motion.velocity = ToEigen(spec.translation().velocity_m_per_s());
+      motion.start_time = spec.translation().start_time_s();
+      entry.geometry.set_translation(motion);
+    }
     walls.push_back(entry);
   }
 

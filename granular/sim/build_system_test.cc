@@ -102,5 +102,27 @@ TEST(BuildSystemTest, ClipNeedsAPositiveRadiusAndAnAxis) {
       << status;
 }
 
+// Wall.translation reaches the engine's wall: the rear plane, moved at 1 mm/s along its normal
+// from t = 0, stands 1 mm further on at t = 1 s and its material moves at that velocity.
+TEST(BuildSystemTest, WallTranslationIsWired) {
+  proto::Study study = DrumStudy(10);
+  proto::Wall* rear = study.mutable_walls(1);
+  rear->mutable_translation()->mutable_velocity_m_per_s()->set_x(1e-3);
+  ASSERT_TRUE(ValidateStudy(study).ok());
+  absl::StatusOr<BuiltSystem> built = BuildSystem(study, ".");
+  ASSERT_TRUE(built.ok()) << built.status();
+  Wall wall = built->system->walls()[1].geometry;
+  ASSERT_TRUE(wall.has_translation());
+  wall.UpdatePose(1.0);
+  const Eigen::Vector3d x(3e-3, 0.0, 0.0);
+  EXPECT_NEAR(wall.Proximity(x).distance, 2e-3, 1e-15);
+  EXPECT_NEAR(wall.VelocityAt(x, 1.0).x(), 1e-3, 1e-18);
+  rear->mutable_translation()->set_start_time_s(-1.0);
+  const absl::Status status = ValidateStudy(study);
+  EXPECT_NE(std::string(status.message()).find("walls[1].translation.start_time_s"),
+            std::string::npos)
+      << status;
+}
+
 }  // namespace
 }  // namespace granular

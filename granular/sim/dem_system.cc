@@ -295,11 +295,8 @@ bool DemSystem::ApplyPrescribedMotion() {
     const int32_t group = particles_.motion_group[i];
     if (group < 0) continue;  // free, or static fixed
     const Wall& wall = walls_[group].geometry;
-    if (!wall.has_rotation()) continue;
-    const PrescribedRotationMotion& motion = wall.rotation();
-    particles_.position[i] =
-        motion.center + motion.RotationAt(time_) * (particles_.reference_position[i] -
-                                                    motion.center);
+    if (!wall.has_rotation() && !wall.has_translation()) continue;
+    particles_.position[i] = wall.MovedPoint(particles_.reference_position[i], time_);
     particles_.velocity[i] = wall.VelocityAt(particles_.position[i], time_);
     particles_.angular_velocity[i] = wall.AngularVelocity(time_);
     moved_far = moved_far || list_.MovedTooFar(i, particles_.position[i]);

@@ -367,6 +367,11 @@ absl::Status ValidateStudy(const proto::Study& study) {
       RETURN_IF_ERROR(Range(Norm(wall.rotation().axis()) > 0.0, path + ".rotation.axis",
                             "a non-zero vector, |a| > 0", Norm(wall.rotation().axis())));
     }
+    if (wall.has_translation()) {
+      RETURN_IF_ERROR(Range(wall.translation().start_time_s() >= 0.0,
+                            path + ".translation.start_time_s", ">= 0",
+                            wall.translation().start_time_s(), "s"));
+    }
     RETURN_IF_ERROR(Range(wall.remove_at_time_s() >= 0.0, path + ".remove_at_time_s",
                           ">= 0 (0 = never)", wall.remove_at_time_s(), "s"));
   }

@@ -26,6 +26,7 @@ cc_library(
         "//granular/geometry:shape_library",
         "//granular/geometry:shape_sources",
         "//granular/common:rng",
+        "//granular/contact:level_set_contact",
         "//granular/integrate:rigid_body",
         "//granular/sim:checkpoint",
         "//granular/sim:dem_system",
@@ -39,4 +40,5 @@ cc_library(
     "free_rotor_test",
     "resting_cube_test",
     "determinism_test",
+    "frame_interlock_test",
 ]]
