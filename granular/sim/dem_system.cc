@@ -415,9 +415,7 @@ void DemSystem::ComputeForcesImpl(double closing_half_kick) {
   // block's own sum, then walls. A fixed association order, whatever the threads.
   const int wall_count = static_cast<int>(walls_.size());
   const bool planar = settings_.dimension == 2;
-  const double margin = settings_.max_distance_outside_domain > 0.0
-                            ? settings_.max_distance_outside_domain
-                            : (settings_.box.max - settings_.box.min).norm();
+  const double margin = OutsideDomainMargin();
   const Eigen::Vector3d outside_low = settings_.box.min - Eigen::Vector3d::Constant(margin);
   const Eigen::Vector3d outside_high = settings_.box.max + Eigen::Vector3d::Constant(margin);
   int32_t first_non_finite = n;
@@ -645,6 +643,12 @@ absl::Status DemSystem::Step(bool force_rebuild) {
   return CheckGuards();
 }
 
+double DemSystem::OutsideDomainMargin() const {
+  return settings_.max_distance_outside_domain > 0.0
+             ? settings_.max_distance_outside_domain
+             : (settings_.box.max - settings_.box.min).norm();
+}
+
 absl::Status DemSystem::CheckGuards() const {
   const Particles& p = particles_;
   const int32_t n = p.size();
@@ -658,9 +662,7 @@ absl::Status DemSystem::CheckGuards() const {
     const int32_t i = first_outside_;
     const Eigen::Vector3d low = settings_.box.min;
     const Eigen::Vector3d high = settings_.box.max;
-    const double margin = settings_.max_distance_outside_domain > 0.0
-                              ? settings_.max_distance_outside_domain
-                              : (high - low).norm();
+    const double margin = OutsideDomainMargin();
     for (int axis = 0; axis < 3; ++axis) {
       if (settings_.box.periodic[axis]) continue;
       if (p.position[i][axis] < low[axis] - margin || p.position[i][axis] > high[axis] + margin) {

@@ -168,6 +168,9 @@ class DemSystem {
   bool AdvanceFreeParticlesImpl();
   void UpdateWalls();
   absl::Status CheckGuards() const;
+  // How far outside the box (non-periodic axes) a particle may go before the guard trips [m]:
+  // the configured distance, or one box diagonal.
+  double OutsideDomainMargin() const;
   absl::flat_hash_map<std::pair<int64_t, int64_t>, ContactHistory> CollectPairHistories() const;
   // LS pairs' records keyed by (smaller id, larger id), oriented smaller-id-first.
   RecordMap CollectLevelSetRecords() const;
