@@ -15,6 +15,16 @@ cc_library(
     ],
 )
 
+cc_test(
+    name = "column_collapse_observables_test",
+    size = "small",
+    srcs = ["column_collapse_observables_test.cc"],
+    deps = [
+        ":column_collapse_observables",
+        "@system_libs//:gtest_main",
+    ],
+)
+
 cc_binary(
     name = "column_collapse",
     srcs = ["column_collapse_main.cc"],

@@ -9,7 +9,7 @@ int main(int argc, char** argv) {
   definition.default_config = "studies/appC_calibration/configs/column_collapse_ci.pbtxt";
   definition.extract = [](const granular::proto::Study& study, const granular::RunRecord& record)
       -> absl::StatusOr<std::map<std::string, double>> {
-    const double floor_z = 0.0;  // the plate wall lies at z = 0 in every config
+    const double plate_z = 0.0;  // the plate wall lies at z = 0 in every config
     // Test fixtures stop mid-collapse, where no pile exists to measure yet.
     const auto skip = study.analysis_parameters().find("skip_repose");
     if (skip != study.analysis_parameters().end() && skip->second != 0.0) {
@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
           {"contact_count", record.time_series.samples.back()[6]}};
     }
     auto observables =
-        granular::ColumnCollapseObservables(record.frames.back(), floor_z, record.info.mean_diameter);
+        granular::ColumnCollapseObservables(record.frames.back(), plate_z, record.info.mean_diameter);
     if (observables.ok()) {
       (*observables)["final_time_s"] = record.frames.back().time;
       (*observables)["contact_count"] = record.time_series.samples.back()[6];

@@ -29,7 +29,7 @@ double Slope(const std::vector<double>& x, const std::vector<double>& y) {
 }  // namespace
 
 absl::StatusOr<std::map<std::string, double>> ColumnCollapseObservables(const Snapshot& final,
-                                                                        double floor_z,
+                                                                        double plate_z,
                                                                         double mean_diameter) {
   const ParticleFrame& p = final.particles;
   std::vector<int> free;
@@ -39,6 +39,15 @@ absl::StatusOr<std::map<std::string, double>> ColumnCollapseObservables(const Sn
     return absl::FailedPreconditionError(
         absl::StrCat("column collapse: only ", free.size(), " free particles, need >= 20"));
   }
+  double floor_z = plate_z;
+  double glued_top_sum = 0.0;
+  int glued = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    if (!p.is_fixed[i]) continue;
+    glued_top_sum += p.positions[i].z() + p.radii[i];
+    ++glued;
+  }
+  if (glued > 0) floor_z = glued_top_sum / glued;
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   for (int i : free) centroid += p.positions[i];
   centroid /= static_cast<double>(free.size());
@@ -94,8 +103,9 @@ absl::StatusOr<std::map<std::string, double>> ColumnCollapseObservables(const Sn
   result["runout_radius_m"] = runout;
   result["free_particles"] = static_cast<double>(free.size());
   double center_height = 0.0;
-  for (int i : free) center_height += p.positions[i].z() - floor_z;
+  for (int i : free) center_height += p.positions[i].z() - plate_z;
   result["center_of_mass_height_m"] = center_height / free.size();
+  result["pile_base_height_m"] = floor_z;
   return result;
 }
 

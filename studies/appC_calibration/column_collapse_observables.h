@@ -16,9 +16,13 @@ namespace granular {
 // highest particle top z + r in bins one mean diameter wide, and fit a straight line to each
 // flank's bins whose silhouette lies between 20% and 80% of the pile height (this excludes the
 // rounded crest and the one-grain-thick toe). theta_r is the mean of the four flank angles.
-// Heights are measured from `floor_z` [m].
+// Heights are measured from the pile's base as a photograph of it shows: the mean top (z + r)
+// of the fixed (glued) beads under it, or `plate_z` [m] when there are none. Measured from the
+// bare plate instead, the first free layer resting on the glued beads (~2 d above the plate)
+// enters the 20% window and the long one-grain tail flattens the fit: at paper scale
+// (16,000 beads, mu_r = 0.07) 9.1 deg from the plate against 11.0 deg from the glued layer.
 absl::StatusOr<std::map<std::string, double>> ColumnCollapseObservables(const Snapshot& final,
-                                                                        double floor_z,
+                                                                        double plate_z,
                                                                         double mean_diameter);
 
 }  // namespace granular
