@@ -163,5 +163,84 @@ TEST(ConfigValidationTest, AreaWeightedNeedsReferenceArea) {
   ExpectRejected(study, "level_set_contact.reference_area_m2", "got 0");
 }
 
+// A box membrane (proto/boundary.proto) inside the fixture's domain, clear of its beads' box.
+proto::Study WithMembrane() {
+  proto::Study study = Valid();
+  proto::Membrane* membrane = study.add_membranes();
+  membrane->set_name("envelope");
+  membrane->set_material("glass");
+  proto::BoxMembrane* box = membrane->mutable_box();
+  box->mutable_center_m()->set_z(0.02);
+  box->mutable_inner_size_m()->set_x(6e-3);
+  box->mutable_inner_size_m()->set_y(4e-3);
+  box->mutable_inner_size_m()->set_z(5e-3);
+  box->set_sphere_diameter_m(1e-3);
+  box->set_max_spacing_in_diameters(1.2);
+  membrane->set_bond_normal_stiffness_n_per_m(100.0);
+  membrane->set_bond_shear_to_normal_stiffness_ratio(0.5);
+  membrane->mutable_pressure()->set_end_pressure_pa(2e3);
+  membrane->mutable_pressure()->set_ramp_duration_s(0.01);
+  return study;
+}
+
+TEST(ConfigValidationTest, MembraneIsBuilt) {
+  const proto::Study study = WithMembrane();
+  ASSERT_TRUE(ValidateStudy(study).ok()) << ValidateStudy(study);
+  auto plain = BuildSystem(Valid(), "tests/configs");
+  auto built = BuildSystem(study, "tests/configs");
+  ASSERT_TRUE(plain.ok()) << plain.status();
+  ASSERT_TRUE(built.ok()) << built.status();
+  // 7 mm x 5 mm x 6 mm centre box at <= 1.2 mm: 6 x 5 x 5 cells, 7 * 6 * 6 - 5 * 4 * 4 = 172
+  // surface sites.
+  EXPECT_EQ(built->system->particles().size() - plain->system->particles().size(), 172);
+  ASSERT_EQ(built->system->membranes().size(), 1u);
+  EXPECT_EQ(built->system->membranes()[0].name, "envelope");
+  EXPECT_EQ(built->system->membranes()[0].member_ids.size(), 172u);
+}
+
+TEST(ConfigValidationTest, MembraneSphereDiameter) {
+  proto::Study study = WithMembrane();
+  study.mutable_membranes(0)->mutable_box()->set_sphere_diameter_m(-1e-3);
+  ExpectRejected(study, "membranes[0].box.sphere_diameter_m", "-0.001");
+}
+
+TEST(ConfigValidationTest, MembraneSpacingBelowDiameter) {
+  proto::Study study = WithMembrane();
+  study.mutable_membranes(0)->mutable_box()->set_max_spacing_in_diameters(0.9);
+  ExpectRejected(study, "membranes[0].box.max_spacing_in_diameters", "0.9");
+}
+
+TEST(ConfigValidationTest, MembraneNegativePressure) {
+  proto::Study study = WithMembrane();
+  study.mutable_membranes(0)->mutable_pressure()->set_end_pressure_pa(-5e3);
+  ExpectRejected(study, "membranes[0].pressure.end_pressure_pa", "-5000");
+}
+
+TEST(ConfigValidationTest, MembraneOutsideDomain) {
+  proto::Study study = WithMembrane();
+  study.mutable_membranes(0)->mutable_box()->mutable_center_m()->set_x(0.006);
+  ExpectRejected(study, "membranes[0].box.center_m.x", "0.006");
+}
+
+TEST(ConfigValidationTest, MembraneBondStiffness) {
+  proto::Study study = WithMembrane();
+  study.mutable_membranes(0)->set_bond_normal_stiffness_n_per_m(0.0);
+  ExpectRejected(study, "membranes[0].bond_normal_stiffness_n_per_m", "got 0");
+}
+
+// A bond far stiffer than the contacts: the time step from the contacts' collision time is above
+// the bond oscillator's t_c/5.
+TEST(ConfigValidationTest, MembraneBondTooStiffForTimeStep) {
+  proto::Study study = WithMembrane();
+  study.mutable_membranes(0)->set_bond_normal_stiffness_n_per_m(1e7);
+  ExpectRejected(study, "membranes[0].bond_normal_stiffness_n_per_m", "t_c/5");
+}
+
+TEST(ConfigValidationTest, MembraneUnknownMaterial) {
+  proto::Study study = WithMembrane();
+  study.mutable_membranes(0)->set_material("latex");
+  ExpectRejected(study, "membranes[0].material", "latex");
+}
+
 }  // namespace
 }  // namespace granular

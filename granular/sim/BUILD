@@ -29,6 +29,7 @@ cc_library(
     deps = [
         ":level_set_contacts",
         ":particles",
+        "//granular/boundary:membrane",
         "//granular/boundary:wall",
         "//granular/common:check",
         "//granular/contact:hooke_contact",
@@ -95,6 +96,7 @@ cc_library(
         ":dem_system",
         ":liggghts_data_file",
         ":study_config",
+        "//granular/boundary:membrane",
         "//granular/common:constants",
         "//granular/common:rng",
         "//granular/common:status_macros",

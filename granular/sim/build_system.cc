@@ -6,6 +6,7 @@
 #include <unordered_map>
 
 #include "absl/strings/str_cat.h"
+#include "granular/boundary/membrane.h"
 #include "granular/common/constants.h"
 #include "granular/common/rng.h"
 #include "granular/common/status_macros.h"
@@ -324,6 +325,51 @@ absl::StatusOr<BuiltSystem> BuildSystem(const proto::Study& study, const std::st
     }
   }
 
+  // Membranes: their spheres join the particles (ids after the sources'), bonds and triangles
+  // refer to them by id (granular/boundary/membrane.h).
+  std::vector<Membrane> membranes;
+  double max_bond_stiffness = 0.0;
+  int stiffest_membrane = -1;
+  double lightest_member = 0.0;
+  for (int m = 0; m < study.membranes_size(); ++m) {
+    const proto::Membrane& config = study.membranes(m);
+    const proto::BoxMembrane& box = config.box();
+    BoxMembraneSpec spec;
+    spec.center = ToEigen(box.center_m());
+    spec.inner_size = ToEigen(box.inner_size_m());
+    spec.sphere_diameter = box.sphere_diameter_m();
+    spec.max_spacing = box.max_spacing_in_diameters() * box.sphere_diameter_m();
+    spec.normal_stiffness = config.bond_normal_stiffness_n_per_m();
+    spec.shear_stiffness =
+        config.bond_shear_to_normal_stiffness_ratio() * config.bond_normal_stiffness_n_per_m();
+    spec.normal_damping = config.bond_normal_damping_kg_per_s();
+    spec.shear_damping = config.bond_shear_damping_kg_per_s();
+    spec.pressure.start_pressure = config.pressure().start_pressure_pa();
+    spec.pressure.end_pressure = config.pressure().end_pressure_pa();
+    spec.pressure.ramp_start_time = config.pressure().ramp_start_time_s();
+    spec.pressure.ramp_duration = config.pressure().ramp_duration_s();
+    absl::StatusOr<BoxMembrane> built_membrane = BuildBoxMembrane(spec, next_id);
+    if (!built_membrane.ok()) {
+      return absl::InvalidArgumentError(absl::StrCat("membranes[", m, "].box: ",
+                                                     built_membrane.status().message()));
+    }
+    const int32_t material = material_index[config.material()];
+    const double density = study.materials(material).density_kg_per_m3();
+    const double radius = built_membrane->sphere_radius;
+    for (const Eigen::Vector3d& x : built_membrane->positions) {
+      particles.Add(next_id++, x, radius, masses.Mass(density, radius), masses.InertiaFactor(),
+                    material, Particles::kFree);
+    }
+    built_membrane->membrane.name = config.name();
+    membranes.push_back(std::move(built_membrane->membrane));
+    const double member_mass = masses.Mass(density, radius);
+    lightest_member = lightest_member > 0.0 ? std::min(lightest_member, member_mass) : member_mass;
+    if (std::max(spec.normal_stiffness, spec.shear_stiffness) > max_bond_stiffness) {
+      max_bond_stiffness = std::max(spec.normal_stiffness, spec.shear_stiffness);
+      stiffest_membrane = m;
+    }
+  }
+
   // Pair table.
   const int material_count = study.materials_size();
   PairTable pairs(material_count);
@@ -394,6 +440,9 @@ absl::StatusOr<BuiltSystem> BuildSystem(const proto::Study& study, const std::st
     }
   }
 
+  // Bonds join the stability bound like contact springs (same two-sphere oscillator).
+  max_stiffness = std::max(max_stiffness, max_bond_stiffness);
+
   // Time step against the collision time (thesis: dt = t_c / 10).
   const PairParameters& reference_pair = pairs.Get(0, 0);
   auto gamma_for = [&](double effective_mass) {
@@ -420,6 +469,18 @@ absl::StatusOr<BuiltSystem> BuildSystem(const proto::Study& study, const std::st
     }
   } else {
     time_step = integrator.time_step_fraction_of_collision_time() * collision_time;
+  }
+
+  if (stiffest_membrane >= 0) {
+    // A time step derived from the contacts' collision time knows nothing of the bonds.
+    const double bond_time = UndampedCollisionTime(0.5 * lightest_member, max_bond_stiffness);
+    if (time_step > 0.2 * bond_time) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "membranes[", stiffest_membrane, "].bond_normal_stiffness_n_per_m: the stiffest bond (",
+          max_bond_stiffness, " N/m) between the lightest membrane spheres has t_c = ", bond_time,
+          " s; the time step must be <= t_c/5 = ", 0.2 * bond_time, " s, got ", time_step,
+          " s"));
+    }
   }
 
   SystemSettings settings;
@@ -492,6 +553,7 @@ absl::StatusOr<BuiltSystem> BuildSystem(const proto::Study& study, const std::st
   }
   built.system = std::make_unique<DemSystem>(settings, std::move(particles), std::move(walls),
                                              std::move(pairs), std::move(shapes));
+  if (!membranes.empty()) built.system->SetMembranes(std::move(membranes));
   return built;
 }
 

@@ -9,7 +9,8 @@
 namespace granular {
 namespace {
 
-constexpr char kMagic[8] = {'G', 'R', 'N', 'C', 'K', 'P', 'T', '1'};
+// Version 2 appended the membranes' bond shear springs.
+constexpr char kMagic[8] = {'G', 'R', 'N', 'C', 'K', 'P', 'T', '2'};
 
 void PutRecordLists(const std::vector<std::vector<LevelSetContactRecord>>& lists,
                     ByteWriter& out) {
@@ -62,6 +63,8 @@ void PutSystemState(const SystemState& state, ByteWriter& out) {
   out.PutVector(record_keys);
   PutRecordLists(record_lists, out);
   PutRecordLists(state.level_set_wall_records, out);
+  out.Put<uint64_t>(state.membrane_shear_displacements.size());
+  for (const auto& springs : state.membrane_shear_displacements) out.PutVector(springs);
 }
 
 bool GetSystemState(ByteReader& in, SystemState& state) {
@@ -82,6 +85,12 @@ bool GetSystemState(ByteReader& in, SystemState& state) {
       record_keys.size() != record_lists.size() ||
       !GetRecordLists(in, state.level_set_wall_records)) {
     return false;
+  }
+  uint64_t membrane_count = 0;
+  if (!in.Get(membrane_count)) return false;
+  state.membrane_shear_displacements.assign(membrane_count, {});
+  for (auto& springs : state.membrane_shear_displacements) {
+    if (!in.GetVector(springs)) return false;
   }
   state.level_set_pair_records.clear();
   for (size_t k = 0; k < record_keys.size(); ++k) {

@@ -78,6 +78,73 @@ DemSystem::DemSystem(const SystemSettings& settings, Particles particles,
   }
 }
 
+void DemSystem::SetMembranes(std::vector<Membrane> membranes) {
+  GRANULAR_CHECK(membranes.empty() || settings_.dimension == 3, "membranes need a 3D system");
+  membranes_ = std::move(membranes);
+  for (Membrane& membrane : membranes_) {
+    membrane.shear_displacements.resize(membrane.bonds.size(), Eigen::Vector3d::Zero());
+  }
+  IndexMembraneMembers();
+}
+
+void DemSystem::IndexMembraneMembers() {
+  membrane_member_index_.resize(membranes_.size());
+  if (membranes_.empty()) return;
+  absl::flat_hash_map<int64_t, int32_t> index_of_id;
+  index_of_id.reserve(particles_.size());
+  for (int32_t i = 0; i < particles_.size(); ++i) index_of_id[particles_.id[i]] = i;
+  for (size_t m = 0; m < membranes_.size(); ++m) {
+    std::vector<int32_t>& index = membrane_member_index_[m];
+    index.resize(membranes_[m].member_ids.size());
+    for (size_t k = 0; k < index.size(); ++k) {
+      const auto it = index_of_id.find(membranes_[m].member_ids[k]);
+      if (it == index_of_id.end() || particles_.is_level_set(it->second)) {
+        internal::CheckFailed(__FILE__, __LINE__, "membrane members are spheres of the system",
+                              absl::StrCat("membrane '", membranes_[m].name, "' member id ",
+                                           membranes_[m].member_ids[k])
+                                  .c_str());
+      }
+      index[k] = it->second;
+    }
+  }
+}
+
+void DemSystem::AddMembraneLoads(double closing_half_kick) {
+  Particles& p = particles_;
+  MembraneKinematics& kinematics = membrane_kinematics_;
+  for (size_t m = 0; m < membranes_.size(); ++m) {
+    const std::vector<int32_t>& index = membrane_member_index_[m];
+    const size_t count = index.size();
+    kinematics.position.resize(count);
+    kinematics.velocity.resize(count);
+    kinematics.angular_velocity.resize(count);
+    for (size_t k = 0; k < count; ++k) {
+      kinematics.position[k] = p.position[index[k]];
+      kinematics.velocity[k] = p.velocity[index[k]];
+      kinematics.angular_velocity[k] = p.angular_velocity[index[k]];
+    }
+    ComputeMembraneLoads(kinematics, membranes_[m].pressure.PressureAt(time_),
+                         settings_.time_step, &membranes_[m], &membrane_loads_);
+    for (size_t k = 0; k < count; ++k) {
+      const int32_t i = index[k];
+      if (!p.is_free(i)) continue;
+      p.force[i] += membrane_loads_.force[k];
+      p.torque[i] += membrane_loads_.torque[k];
+      if (closing_half_kick > 0.0) {
+        p.velocity[i] += closing_half_kick * p.inverse_mass[i] * membrane_loads_.force[k];
+        p.angular_velocity[i] +=
+            closing_half_kick * p.inverse_inertia[i] * membrane_loads_.torque[k];
+      }
+    }
+  }
+}
+
+double DemSystem::MembraneVolume(int m) const {
+  std::vector<Eigen::Vector3d> positions;
+  for (int32_t i : membrane_member_index_[m]) positions.push_back(particles_.position[i]);
+  return EnclosedVolume(membranes_[m].triangles, positions);
+}
+
 void DemSystem::SyncAngularVelocity(int32_t i) {
   Particles& p = particles_;
   const Eigen::Matrix3d rotation = p.orientation[i].toRotationMatrix();
@@ -121,6 +188,9 @@ SystemState DemSystem::Save() const {
               [](const auto& a, const auto& b) { return a.first < b.first; });
     state.level_set_wall_records = level_set_wall_records_;
   }
+  for (const Membrane& membrane : membranes_) {
+    state.membrane_shear_displacements.push_back(membrane.shear_displacements);
+  }
   return state;
 }
 
@@ -137,6 +207,13 @@ void DemSystem::Restore(const SystemState& state) {
   if (has_level_set_) {
     level_set_wall_records_ = state.level_set_wall_records;
     level_set_wall_records_.resize(wall_history_.size());
+  }
+  GRANULAR_CHECK(state.membrane_shear_displacements.size() == membranes_.size(),
+                 "the saved state has another number of membranes than the system");
+  for (size_t m = 0; m < membranes_.size(); ++m) {
+    GRANULAR_CHECK(state.membrane_shear_displacements[m].size() == membranes_[m].bonds.size(),
+                   "a saved membrane has another number of bonds than the system's");
+    membranes_[m].shear_displacements = state.membrane_shear_displacements[m];
   }
   // Forces were saved with the particles: the rebuild must not re-evaluate contacts (that would
   // advance the springs a second time).
@@ -276,6 +353,7 @@ void DemSystem::Rebuild(const HistoryMap* saved_histories, const RecordMap* save
       }
     }
   }
+  IndexMembraneMembers();
   // Pair force slots start empty: a normal step recomputes them right after this; Restore keeps
   // the saved per-particle forces, so slots (used only by snapshots) fill at the next step.
 }
@@ -311,6 +389,7 @@ void DemSystem::ComputeForces(double closing_half_kick) {
   } else {
     ComputeForcesImpl<false>(closing_half_kick);
   }
+  if (!membranes_.empty()) AddMembraneLoads(closing_half_kick);
 }
 
 template <bool kLevelSet>

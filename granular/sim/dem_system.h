@@ -10,6 +10,13 @@
 // Sphere-sphere pairs never enter that code (one predictable branch per touching candidate pair
 // when LS bodies are present, none otherwise).
 //
+// Membranes (granular/boundary/membrane.h, thesis ch. 4) are optional sets of member spheres with
+// bonds and a follower pressure, given by SetMembranes. Their loads come from a separate serial
+// pass after the contact passes (AddMembraneLoads): added to the members' force and torque, with
+// the velocity Verlet closing half kick for that share, in membrane, bond, triangle order. Members
+// are found by id after each rebuild (the rebuild permutes particles). Membranes must not cross a
+// periodic boundary (positions are used as stored, unwrapped).
+//
 // Determinism: each pair's force is computed once; forces are summed in an order fixed by the
 // neighbour list and a constant block size (ComputeForces), never by the thread count, so 1, 2
 // or 4 threads give the same bits.
@@ -25,6 +32,7 @@
 #include "Eigen/Core"
 #include "absl/container/flat_hash_map.h"
 #include "absl/status/status.h"
+#include "granular/boundary/membrane.h"
 #include "granular/boundary/wall.h"
 #include "granular/contact/hooke_contact.h"
 #include "granular/contact/pair_parameters.h"
@@ -97,6 +105,9 @@ struct SystemState {
       level_set_pair_records;
   // LS bodies' wall contact points, particle-major, walls minor (empty without LS bodies).
   std::vector<std::vector<LevelSetContactRecord>> level_set_wall_records;
+  // Bond shear springs Δs [m] per membrane, per bond (membrane.h); the pressure is a function of
+  // `time`, so it needs no state.
+  std::vector<std::vector<Eigen::Vector3d>> membrane_shear_displacements;
 };
 
 class DemSystem {
@@ -112,6 +123,15 @@ class DemSystem {
   // Builds the neighbour list and the forces of the initial state. 3D LS bodies take their
   // angular momentum from the particles' angular velocities here.
   void Initialize();
+  // Membranes whose bond and pressure loads join every force evaluation. Call before Initialize
+  // or Restore. Members must be spheres of this system (CHECK), in a 3D system; fixed members
+  // keep their prescribed motion and drop their membrane loads.
+  void SetMembranes(std::vector<Membrane> membranes);
+  const std::vector<Membrane>& membranes() const { return membranes_; }
+  // Pressure [Pa] membrane `m` applies now, and the volume it encloses [m³].
+  double MembranePressure(int m) const { return membranes_[m].pressure.PressureAt(time_); }
+  double MembraneVolume(int m) const;
+
   // Restores a saved state (instead of Initialize).
   void Restore(const SystemState& state);
   SystemState Save() const;
@@ -167,6 +187,11 @@ class DemSystem {
   template <bool kLevelSet>
   bool AdvanceFreeParticlesImpl();
   void UpdateWalls();
+  // Membrane members' indices in the current memory order (after each rebuild's permutation).
+  void IndexMembraneMembers();
+  // Bond and pressure loads of all membranes, added to the members' force and torque; with
+  // `closing_half_kick` > 0 also their share of velocity Verlet's closing half kick.
+  void AddMembraneLoads(double closing_half_kick);
   absl::Status CheckGuards() const;
   // How far outside the box (non-periodic axes) a particle may go before the guard trips [m]:
   // the configured distance, or one box diagonal.
@@ -220,6 +245,11 @@ class DemSystem {
   // Lowest index of a free particle with a non-finite state / outside the domain, or n.
   int32_t first_non_finite_ = INT32_MAX;
   int32_t first_outside_ = INT32_MAX;
+
+  std::vector<Membrane> membranes_;
+  std::vector<std::vector<int32_t>> membrane_member_index_;  // per membrane, per member
+  MembraneKinematics membrane_kinematics_;                    // scratch, member order
+  MembraneLoads membrane_loads_;                              // scratch, member order
 };
 
 }  // namespace granular

@@ -1,9 +1,11 @@
 #include "granular/sim/study_config.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <utility>
 
 #include "absl/strings/str_cat.h"
 #include "google/protobuf/io/tokenizer.h"
@@ -202,6 +204,86 @@ absl::Status ValidateSourceShape(const proto::Study& study, const proto::Particl
     return absl::UnimplementedError(absl::StrCat(
         path, ".shape = '", source.shape(),
         "': level-set particles can only be placed by a lattice source so far"));
+  }
+  return absl::OkStatus();
+}
+
+// Membranes (proto/boundary.proto): geometry, bonds, pressure schedule, and a box that lies
+// inside the domain (a membrane must not cross a periodic boundary, dem_system.h).
+absl::Status ValidateMembranes(const proto::Study& study,
+                               const std::set<std::string>& material_names) {
+  std::set<std::string> names;
+  for (int i = 0; i < study.membranes_size(); ++i) {
+    const proto::Membrane& membrane = study.membranes(i);
+    const std::string path = absl::StrCat("membranes[", i, "]");
+    if (study.dimension() != 3) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          path, " needs dimension 3 (membranes are surfaces of spheres), got dimension ",
+          study.dimension()));
+    }
+    if (membrane.name().empty() || !names.insert(membrane.name()).second) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          path, ".name must be a unique non-empty name, got '", membrane.name(), "'"));
+    }
+    if (!material_names.count(membrane.material())) {
+      return absl::InvalidArgumentError(absl::StrCat(path, ".material names unknown material '",
+                                                     membrane.material(), "'"));
+    }
+    if (!membrane.has_box()) {
+      return absl::InvalidArgumentError(path + " must set box, got no geometry");
+    }
+    const proto::BoxMembrane& box = membrane.box();
+    const proto::Vector3& size = box.inner_size_m();
+    RETURN_IF_ERROR(Range(std::min({size.x(), size.y(), size.z()}) > 0.0,
+                          path + ".box.inner_size_m", "> 0 in every component",
+                          std::min({size.x(), size.y(), size.z()}), "m"));
+    RETURN_IF_ERROR(Range(box.sphere_diameter_m() > 0.0, path + ".box.sphere_diameter_m", "> 0",
+                          box.sphere_diameter_m(), "m"));
+    RETURN_IF_ERROR(Range(box.max_spacing_in_diameters() >= 1.0,
+                          path + ".box.max_spacing_in_diameters",
+                          ">= 1 (bonded neighbours must not overlap at rest)",
+                          box.max_spacing_in_diameters()));
+    const double center[3] = {box.center_m().x(), box.center_m().y(), box.center_m().z()};
+    const double half[3] = {0.5 * size.x() + box.sphere_diameter_m(),
+                            0.5 * size.y() + box.sphere_diameter_m(),
+                            0.5 * size.z() + box.sphere_diameter_m()};
+    const double low[3] = {study.domain().min_m().x(), study.domain().min_m().y(),
+                           study.domain().min_m().z()};
+    const double high[3] = {study.domain().max_m().x(), study.domain().max_m().y(),
+                            study.domain().max_m().z()};
+    for (int axis = 0; axis < 3; ++axis) {
+      const char* name = axis == 0 ? "x" : axis == 1 ? "y" : "z";
+      RETURN_IF_ERROR(Range(center[axis] - half[axis] >= low[axis] &&
+                                center[axis] + half[axis] <= high[axis],
+                            absl::StrCat(path, ".box.center_m.", name),
+                            absl::StrCat("such that the membrane's spheres [centre ± (inner/2 + d)]"
+                                         " lie in the domain [", low[axis], ", ", high[axis], "]"),
+                            center[axis], "m"));
+    }
+    RETURN_IF_ERROR(Range(membrane.bond_normal_stiffness_n_per_m() > 0.0,
+                          path + ".bond_normal_stiffness_n_per_m", "> 0",
+                          membrane.bond_normal_stiffness_n_per_m(), "N/m"));
+    RETURN_IF_ERROR(Range(membrane.bond_shear_to_normal_stiffness_ratio() >= 0.0,
+                          path + ".bond_shear_to_normal_stiffness_ratio", ">= 0",
+                          membrane.bond_shear_to_normal_stiffness_ratio()));
+    RETURN_IF_ERROR(Range(membrane.bond_normal_damping_kg_per_s() >= 0.0,
+                          path + ".bond_normal_damping_kg_per_s", ">= 0",
+                          membrane.bond_normal_damping_kg_per_s(), "kg/s"));
+    RETURN_IF_ERROR(Range(membrane.bond_shear_damping_kg_per_s() >= 0.0,
+                          path + ".bond_shear_damping_kg_per_s", ">= 0",
+                          membrane.bond_shear_damping_kg_per_s(), "kg/s"));
+    const proto::PressureRamp& pressure = membrane.pressure();
+    for (auto [field, value] : {std::pair{"start_pressure_pa", pressure.start_pressure_pa()},
+                                std::pair{"end_pressure_pa", pressure.end_pressure_pa()}}) {
+      RETURN_IF_ERROR(Range(value >= 0.0 && std::isfinite(value),
+                            absl::StrCat(path, ".pressure.", field),
+                            ">= 0 and finite (> 0 compresses the contents)", value, "Pa"));
+    }
+    RETURN_IF_ERROR(Range(pressure.ramp_start_time_s() >= 0.0,
+                          path + ".pressure.ramp_start_time_s", ">= 0",
+                          pressure.ramp_start_time_s(), "s"));
+    RETURN_IF_ERROR(Range(pressure.ramp_duration_s() >= 0.0, path + ".pressure.ramp_duration_s",
+                          ">= 0 (0 = a step)", pressure.ramp_duration_s(), "s"));
   }
   return absl::OkStatus();
 }
@@ -482,6 +564,7 @@ absl::Status ValidateStudy(const proto::Study& study) {
                             study.guards().max_overlap_fraction_of_radius() <= 1.0,
                         "guards.max_overlap_fraction_of_radius", "in [0, 1] (0 = default 0.2)",
                         study.guards().max_overlap_fraction_of_radius()));
+  RETURN_IF_ERROR(ValidateMembranes(study, material_names));
   return ValidateShapes(study);
 }
 

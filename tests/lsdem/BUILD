@@ -5,6 +5,7 @@ package(default_visibility = ["//visibility:private"])
 cc_library(
     name = "lsdem_test_util",
     testonly = True,
+    visibility = ["//tests:__subpackages__"],
     hdrs = ["lsdem_test_util.h"],
     deps = [
         "//granular/geometry:level_set_shape",
