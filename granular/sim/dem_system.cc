@@ -305,6 +305,8 @@ void DemSystem::Rebuild(const HistoryMap* saved_histories, const RecordMap* save
               settings_.neighbor_skin);
   ++rebuild_count_;
 
+  MarkWallsOutOfReach();
+
   const int64_t pair_count = list_.pair_count();
   pair_history_.assign(pair_count, ContactHistory{});
   pair_force_.assign(pair_count, Eigen::Vector3d::Zero());
@@ -356,6 +358,27 @@ void DemSystem::Rebuild(const HistoryMap* saved_histories, const RecordMap* save
   IndexMembraneMembers();
   // Pair force slots start empty: a normal step recomputes them right after this; Restore keeps
   // the saved per-particle forces, so slots (used only by snapshots) fill at the next step.
+}
+
+void DemSystem::MarkWallsOutOfReach() {
+  const int32_t n = particles_.size();
+  const int wall_count = static_cast<int>(walls_.size());
+  wall_out_of_reach_.assign(static_cast<size_t>(n) * wall_count, 0);
+  const double reach = 0.5 * settings_.neighbor_skin;
+  for (int w = 0; w < wall_count; ++w) {
+    const Wall& wall = walls_[w].geometry;
+    if (wall.has_rotation() || wall.has_translation()) continue;
+    for (int32_t i = 0; i < n; ++i) {
+      if (!particles_.is_free(i) || (has_level_set_ && particles_.is_level_set(i))) continue;
+      const size_t slot = static_cast<size_t>(i) * wall_count + w;
+      if (wall.Proximity(particles_.position[i]).distance - particles_.radius[i] > reach) {
+        wall_out_of_reach_[slot] = 1;
+        // What the force pass would record for a pair that does not touch.
+        wall_history_[slot] = ContactHistory{};
+        wall_force_[slot].setZero();
+      }
+    }
+  }
 }
 
 void DemSystem::UpdateWalls() {
@@ -519,6 +542,7 @@ void DemSystem::ComputeForcesImpl(double closing_half_kick) {
         continue;
       }
       const size_t slot = static_cast<size_t>(i) * wall_count + w;
+      if (wall_out_of_reach_[slot]) continue;
       const WallEntry& wall = walls_[w];
       const WallProximity proximity =
           wall.active ? wall.geometry.Proximity(p.position[i]) : WallProximity{1e300, {}, {}};

@@ -192,6 +192,8 @@ class DemSystem {
   // Bond and pressure loads of all membranes, added to the members' force and torque; with
   // `closing_half_kick` > 0 also their share of velocity Verlet's closing half kick.
   void AddMembraneLoads(double closing_half_kick);
+  // Fills wall_out_of_reach_ for the current positions (part of every neighbour-list build).
+  void MarkWallsOutOfReach();
   absl::Status CheckGuards() const;
   // How far outside the box (non-periodic axes) a particle may go before the guard trips [m]:
   // the configured distance, or one box diagonal.
@@ -235,6 +237,11 @@ class DemSystem {
   // Particle-wall contacts, dense: index i * walls + w.
   std::vector<ContactHistory> wall_history_;
   std::vector<Eigen::Vector3d> wall_force_;
+  // Per (particle, wall) slot, set at each neighbour-list build: 1 when the wall cannot move
+  // and the sphere's surface is more than skin/2 from it. The wall distance changes by at most
+  // the centre's displacement, which stays below skin/2 until the next build, so such a pair
+  // cannot touch before then and the force pass skips it.
+  std::vector<uint8_t> wall_out_of_reach_;
 
   double time_ = 0.0;
   int64_t step_ = 0;
