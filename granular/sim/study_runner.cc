@@ -19,6 +19,9 @@ using Clock = std::chrono::steady_clock;
 
 // Progress is redrawn at most this often, so printing never costs measurable time.
 constexpr double kProgressIntervalSeconds = 1.0;
+// Into a log file (stderr not a terminal) a full line per minute: long runs stay traceable
+// without filling the log.
+constexpr double kLogProgressIntervalSeconds = 60.0;
 
 struct RunnerState {
   int32_t stage = 0;
@@ -129,6 +132,8 @@ absl::StatusOr<RunRecord> RunStudy(const proto::Study& study, const RunOptions& 
   };
 
   const bool terminal = !options.quiet && isatty(STDERR_FILENO);
+  const bool progress = !options.quiet;
+  const double progress_interval = terminal ? kProgressIntervalSeconds : kLogProgressIntervalSeconds;
   const Clock::time_point started = Clock::now();
   Clock::time_point last_report = started;
   const int64_t first_step = system.step_count();
@@ -176,20 +181,20 @@ absl::StatusOr<RunRecord> RunStudy(const proto::Study& study, const RunOptions& 
       }
       if (stage_done) ++runner.stage;
       if (checkpoint_now && write_checkpoints) RETURN_IF_ERROR(write_checkpoint());
-      if (terminal) {
+      if (progress) {
         const Clock::time_point now = Clock::now();
         const double since = std::chrono::duration<double>(now - last_report).count();
-        if (since >= kProgressIntervalSeconds) {
+        if (since >= progress_interval) {
           last_report = now;
           const double elapsed = std::chrono::duration<double>(now - started).count();
           const double rate = (step - first_step) / elapsed;
           const double eta = (planned_steps - step) / std::max(rate, 1e-9);
           std::fprintf(stderr,
-                       "\r[%s] t = %.4f s  step %lld/%lld  %.3g steps/s  %.3g particle-steps/s  "
-                       "ETA %s   ",
-                       stage.name().c_str(), system.time(), static_cast<long long>(step),
+                       "%s[%s] t = %.4f s  step %lld/%lld  %.3g steps/s  %.3g particle-steps/s  "
+                       "ETA %s   %s",
+                       terminal ? "\r" : "", stage.name().c_str(), system.time(), static_cast<long long>(step),
                        static_cast<long long>(planned_steps), rate, rate * system.particles().size(),
-                       FormatDuration(std::max(0.0, eta)).c_str());
+                       FormatDuration(std::max(0.0, eta)).c_str(), terminal ? "" : "\n");
           std::fflush(stderr);
         }
       }
