@@ -74,3 +74,24 @@ cc_binary(
         "//studies/common:study_main",
     ],
 )
+
+# Fig. C.1(b)-(d): theta_r against mu_p, e or mu_r, seeds per point, CSV + PNG.
+sh_binary(
+    name = "column_collapse_sweep",
+    srcs = ["column_collapse_sweep.sh"],
+    data = [
+        "column_collapse_sweep.py",
+        ":column_collapse",
+    ] + glob(["configs/*.pbtxt"]),
+)
+
+sh_test(
+    name = "column_collapse_sweep_test",
+    size = "small",
+    srcs = ["column_collapse_sweep_test.sh"],
+    data = [
+        "column_collapse_sweep.py",
+        "column_collapse_sweep_test.py",
+        "configs/column_collapse_paper.pbtxt",
+    ],
+)

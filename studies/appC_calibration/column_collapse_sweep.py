@@ -1,0 +1,184 @@
+#!/usr/bin/python3
+"""Thesis App. C.1 sweeps (Fig. C.1(b)-(d)): theta_r of the column collapse against one contact
+parameter, the others at the thesis's values, several seeds per point; a CSV table and a figure
+with the measured 13.87 deg +- 0.576 deg band.
+
+    bazel run //studies/appC_calibration:column_collapse_sweep -- \
+        --parameter=rolling_friction --values=0.01,0.03,0.07,0.12,0.2 --seeds=1,2 \
+        [--config=studies/appC_calibration/configs/column_collapse_paper.pbtxt] [--jobs=2]
+
+parameter: rolling_friction (mu_r, Fig. C.1(d)), sliding_friction (mu_p, Fig. C.1(b)) or
+restitution (e, Fig. C.1(c)); each is a field of the config's `default_pair`. Every point is a
+full run of the column_collapse study binary (its own observables, so the table is what the
+study itself reports); runs whose result file exists are not repeated. Cost per run: see the
+study README (ci ~15 s, paper ~12 core-minutes).
+"""
+import argparse
+import concurrent.futures
+import csv
+import math
+import os
+import re
+import subprocess
+import sys
+
+# field of default_pair -> (symbol, thesis figure, allowed (low, high], axis label)
+PARAMETERS = {
+    "rolling_friction": ("mu_r", "C.1(d)", (0.0, 1.0), r"$\mu_r$"),
+    "sliding_friction": ("mu_p", "C.1(b)", (0.0, 2.0), r"$\mu_p$"),
+    "restitution": ("e", "C.1(c)", (0.0, 1.0), r"$e$"),
+}
+MEASURED_DEG, MEASURED_SD_DEG = 13.87, 0.576  # thesis App. C.1, 50 repeats
+
+
+def fail(message):
+    sys.stderr.write("column_collapse_sweep: %s\n" % message)
+    sys.exit(2)
+
+
+def variant(config_text, parameter, value, seed, output_path):
+    """The config with default_pair.<parameter> = value, seed and output path replaced."""
+    pair = re.search(r"default_pair\s*\{[^}]*\}", config_text)
+    if pair is None:
+        fail("the config has no single-line default_pair { ... } block")
+    block = pair.group(0)
+    field = re.compile(r"\b%s:\s*[-+0-9.eE]+" % parameter)
+    if len(field.findall(block)) != 1:
+        fail("default_pair must set %s exactly once (found %d)" % (parameter, len(field.findall(block))))
+    text = config_text.replace(block, field.sub("%s: %.10g" % (parameter, value), block), 1)
+    text, seeds = re.subn(r"(?m)^seed:\s*\d+", "seed: %d" % seed, text)
+    if seeds != 1:
+        fail("the config must have one top-level `seed:` line")
+    text, outputs = re.subn(r'path:\s*"[^"]*"', 'path: "%s"' % output_path, text)
+    if outputs != 1:
+        fail("the config must have one output path")
+    return text
+
+
+def read_results(log_path):
+    """name -> value from the study's summary lines ('  name   value')."""
+    values = {}
+    with open(log_path) as log:
+        for line in log:
+            match = re.match(r"^\s{2}([a-z_0-9]+)\s+([-+0-9.eE]+|nan|inf)\s*$", line)
+            if match:
+                values[match.group(1)] = float(match.group(2))
+    return values
+
+
+def run_point(binary, work_dir, config_text, parameter, value, seed):
+    stem = "%s_%g_seed%d" % (parameter, value, seed)
+    config_path = os.path.join(work_dir, stem + ".pbtxt")
+    log_path = os.path.join(work_dir, stem + ".log")
+    if os.path.exists(log_path):
+        values = read_results(log_path)
+        if "angle_of_repose_deg" in values:
+            return value, seed, values
+    with open(config_path, "w") as out:
+        out.write(variant(config_text, parameter, value, seed, stem + ".h5"))
+    with open(log_path + ".tmp", "w") as log:
+        status = subprocess.call([binary, "--config=" + config_path, "--output_dir=" + work_dir,
+                                  "--threads=1"], stdout=log, stderr=subprocess.STDOUT)
+    if status != 0:
+        # A failed run (e.g. a bead rolling out of the domain at low mu_r) is a result of the
+        # sweep, not a reason to lose the others: it is counted and its error printed.
+        with open(log_path + ".tmp") as log:
+            lines = [line.strip() for line in log if line.strip()]
+        return value, seed, {"error": lines[-1] if lines else "exit %d" % status}
+    os.replace(log_path + ".tmp", log_path)
+    return value, seed, read_results(log_path)
+
+
+def main():
+    here = os.path.dirname(os.path.abspath(__file__))
+    workspace = os.environ.get("BUILD_WORKSPACE_DIRECTORY", os.getcwd())
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--parameter", required=True, choices=sorted(PARAMETERS))
+    parser.add_argument("--values", required=True, help="comma-separated values")
+    parser.add_argument("--seeds", default="1", help="comma-separated seeds (default 1)")
+    parser.add_argument("--config", default="studies/appC_calibration/configs/column_collapse_paper.pbtxt")
+    parser.add_argument("--output_dir", default="out/appC_calibration/sweep")
+    parser.add_argument("--binary", default=os.path.join(here, "column_collapse"))
+    parser.add_argument("--jobs", type=int, default=1, help="runs side by side (one thread each)")
+    args = parser.parse_args()
+
+    symbol, figure, (low, high), axis_label = PARAMETERS[args.parameter]
+    try:
+        values = [float(v) for v in args.values.split(",")]
+        seeds = [int(s) for s in args.seeds.split(",")]
+    except ValueError as error:
+        fail("--values / --seeds: %s" % error)
+    for value in values:
+        if not low < value <= high:
+            fail("--values: %s = %g outside (%g, %g]" % (args.parameter, value, low, high))
+    if args.jobs < 1:
+        fail("--jobs: %d, need >= 1" % args.jobs)
+    config_path = os.path.join(workspace, args.config)
+    work_dir = os.path.join(workspace, args.output_dir)
+    os.makedirs(work_dir, exist_ok=True)
+    with open(config_path) as config:
+        config_text = config.read()
+
+    with concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
+        futures = [pool.submit(run_point, args.binary, work_dir, config_text, args.parameter, v, s)
+                   for v in values for s in seeds]
+        results = [f.result() for f in futures]
+
+    table_path = os.path.join(work_dir, "%s_sweep.csv" % args.parameter)
+    rows = []
+    nan = float("nan")
+    for value, seed, r in results:
+        if "error" in r:
+            print("%s = %g seed %d failed: %s" % (args.parameter, value, seed, r["error"]))
+    for value in values:
+        good = [r for v, s, r in results if v == value and "error" not in r]
+        failed = sum(1 for v, s, r in results if v == value and "error" in r)
+        angles = [r["angle_of_repose_deg"] for r in good]
+        mean = sum(angles) / len(angles) if angles else nan
+        sd = (math.sqrt(sum((a - mean) ** 2 for a in angles) / (len(angles) - 1))
+              if len(angles) > 1 else nan)
+        height = sum(r["pile_height_m"] for r in good) / len(good) if good else nan
+        rows.append((value, len(angles), mean, sd, height, failed))
+    with open(table_path + ".tmp", "w", newline="") as out:
+        writer = csv.writer(out)
+        writer.writerow([args.parameter, "runs", "theta_r_deg", "theta_r_sd_deg", "pile_height_m",
+                         "failed_runs"])
+        for row in rows:
+            writer.writerow(["%g" % row[0], row[1], "%.3f" % row[2], "%.3f" % row[3], "%.5g" % row[4],
+                             row[5]])
+    os.replace(table_path + ".tmp", table_path)
+
+    print("thesis Fig. %s: theta_r against %s (%s), measured %.2f +- %.3f deg" %
+          (figure, symbol, os.path.basename(args.config), MEASURED_DEG, MEASURED_SD_DEG))
+    print("%10s %5s %12s %10s %7s" % (symbol, "runs", "theta_r_deg", "sd_deg", "failed"))
+    for value, runs, mean, sd, _, failed in rows:
+        print("%10g %5d %12.2f %10.2f %7d" % (value, runs, mean, sd, failed))
+    print("wrote %s" % table_path)
+
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print("matplotlib missing (python3-matplotlib): no figure")
+        return
+    fig, ax = plt.subplots(figsize=(4.5, 3.4))
+    ax.axhspan(MEASURED_DEG - MEASURED_SD_DEG, MEASURED_DEG + MEASURED_SD_DEG, color="0.85",
+               label="experiment (thesis App. C.1)")
+    ax.axhline(MEASURED_DEG, color="0.5", lw=1)
+    measured = [r for r in rows if r[1] > 0]
+    ax.errorbar([r[0] for r in measured], [r[2] for r in measured],
+                yerr=[0 if math.isnan(r[3]) else r[3] for r in measured], fmt="o-", color="C0",
+                capsize=3, label="this engine")
+    ax.set_xlabel(axis_label)
+    ax.set_ylabel(r"$\theta_r$ [deg]")
+    ax.legend(frameon=False, fontsize=8)
+    fig.tight_layout()
+    figure_path = os.path.join(work_dir, "%s_sweep.png" % args.parameter)
+    fig.savefig(figure_path + ".tmp.png", dpi=150)
+    os.replace(figure_path + ".tmp.png", figure_path)
+    print("wrote %s" % figure_path)
+
+
+if __name__ == "__main__":
+    main()
