@@ -52,6 +52,36 @@ absl::Status CheckFrame(const FrameParameters& parameters) {
   return absl::OkStatus();
 }
 
+// Interlocking needs a neighbour's bar (radius r) to pass through a window: the window's
+// inradius minus the frame's own bar radius must exceed r.
+absl::Status CheckWindow(const char* frame, const char* window, double inradius, double radius) {
+  if (inradius - radius > radius) return absl::OkStatus();
+  return absl::InvalidArgumentError(absl::StrCat(
+      frame, ": ", window, " window inradius ", inradius, " m minus bar radius ", radius,
+      " m leaves no room for a neighbour's bar; lengthen the edges"));
+}
+
+// Regular n-gon of circumradius `circumradius` in the plane z = `z`, first vertex on +x.
+std::vector<Eigen::Vector3d> RegularPolygon(int n, double circumradius, double z) {
+  std::vector<Eigen::Vector3d> vertices;
+  for (int k = 0; k < n; ++k) {
+    const double angle = 2.0 * kPi * k / n;
+    vertices.emplace_back(circumradius * std::cos(angle), circumradius * std::sin(angle), z);
+  }
+  return vertices;
+}
+
+// Edges of a prism whose vertices are two n-gons (bottom 0..n-1, top n..2n-1).
+std::vector<std::pair<int, int>> PrismEdges(int n) {
+  std::vector<std::pair<int, int>> edges;
+  for (int k = 0; k < n; ++k) {
+    edges.emplace_back(k, (k + 1) % n);
+    edges.emplace_back(n + k, n + (k + 1) % n);
+    edges.emplace_back(k, n + k);
+  }
+  return edges;
+}
+
 }  // namespace
 
 std::vector<FourierGrainParameters> SandGrainParameters(uint64_t seed) {
@@ -165,12 +195,9 @@ absl::StatusOr<std::vector<ShapeSource>> SandGrainSources(uint64_t seed,
 // tension (§4). Jamming under confinement removes the play and the sheet becomes rigid.
 absl::StatusOr<ShapeSource> OctahedralFrame(const FrameParameters& parameters) {
   RETURN_IF_ERROR(CheckFrame(parameters));
-  const double window_inradius = parameters.edge_length / (2.0 * std::sqrt(3.0));
-  if (!(window_inradius - parameters.bar_radius > parameters.bar_radius)) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "octahedral frame: face window inradius ", window_inradius, " m minus bar radius ",
-        parameters.bar_radius, " m leaves no room for a neighbour's bar; lengthen the edges"));
-  }
+  RETURN_IF_ERROR(CheckWindow("octahedral frame", "triangular face",
+                              parameters.edge_length / (2.0 * std::sqrt(3.0)),
+                              parameters.bar_radius));
   const double a = parameters.edge_length / std::sqrt(2.0);
   std::vector<Eigen::Vector3d> vertices = {{a, 0, 0}, {-a, 0, 0}, {0, a, 0},
                                            {0, -a, 0}, {0, 0, a}, {0, 0, -a}};
@@ -192,11 +219,7 @@ absl::StatusOr<ShapeSource> OctahedralFrame(const FrameParameters& parameters) {
 absl::StatusOr<ShapeSource> CubicalFrame(const FrameParameters& parameters) {
   RETURN_IF_ERROR(CheckFrame(parameters));
   const double half = 0.5 * parameters.edge_length;
-  if (!(half - parameters.bar_radius > parameters.bar_radius)) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "cubical frame: face window half-width ", half, " m minus bar radius ",
-        parameters.bar_radius, " m leaves no room for a neighbour's bar; lengthen the edges"));
-  }
+  RETURN_IF_ERROR(CheckWindow("cubical frame", "square face", half, parameters.bar_radius));
   std::vector<Eigen::Vector3d> vertices;
   for (int corner = 0; corner < 8; ++corner) {
     vertices.emplace_back((corner & 1) ? half : -half, (corner & 2) ? half : -half,
@@ -209,6 +232,65 @@ absl::StatusOr<ShapeSource> CubicalFrame(const FrameParameters& parameters) {
     }
   }
   return BarUnion("cubical_frame", EdgeBars(vertices, edges, parameters.bar_radius));
+}
+
+// Interlocking (Fig. 4.3, our reading): the smallest frame with triangular windows. Tetrahedra
+// cannot tile a square lattice with their faces parallel to the sheet, so in a sheet each
+// frame's vertices are threaded through neighbours' windows in alternating up/down orientations
+// (a triangular lattice); with four windows against the octahedron's eight, each frame holds
+// fewer neighbours and the sheet keeps more play.
+absl::StatusOr<ShapeSource> TetrahedralFrame(const FrameParameters& parameters) {
+  RETURN_IF_ERROR(CheckFrame(parameters));
+  RETURN_IF_ERROR(CheckWindow("tetrahedral frame", "triangular face",
+                              parameters.edge_length / (2.0 * std::sqrt(3.0)),
+                              parameters.bar_radius));
+  // Alternate corners of a cube of side edge/√2, centred at the origin.
+  const double c = parameters.edge_length / (2.0 * std::sqrt(2.0));
+  const std::vector<Eigen::Vector3d> vertices = {{c, c, c}, {c, -c, -c}, {-c, c, -c}, {-c, -c, c}};
+  const std::vector<std::pair<int, int>> edges = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+  return BarUnion("tetrahedral_frame", EdgeBars(vertices, edges, parameters.bar_radius));
+}
+
+// Interlocking (Fig. 4.3, our reading): an upright triangular prism (edges all `edge_length`).
+// Its three square side windows carry the square chain-mail of the cube in the sheet plane
+// along three directions 120° apart (a triangular lattice of links); the triangular end windows
+// face the membrane and take no neighbour.
+absl::StatusOr<ShapeSource> TriangularPrismFrame(const FrameParameters& parameters) {
+  RETURN_IF_ERROR(CheckFrame(parameters));
+  const double e = parameters.edge_length;
+  RETURN_IF_ERROR(CheckWindow("triangular prism frame", "triangular end", e / (2.0 * std::sqrt(3.0)),
+                              parameters.bar_radius));
+  std::vector<Eigen::Vector3d> vertices = RegularPolygon(3, e / std::sqrt(3.0), -0.5 * e);
+  for (const Eigen::Vector3d& v : RegularPolygon(3, e / std::sqrt(3.0), 0.5 * e)) {
+    vertices.push_back(v);
+  }
+  return BarUnion("triangular_prism_frame", EdgeBars(vertices, PrismEdges(3), parameters.bar_radius));
+}
+
+// Interlocking (Fig. 4.3, our reading): an upright hexagonal prism of edge `edge_length`. Six
+// square side windows link six in-plane neighbours (a hexagonal lattice); the hexagonal end
+// windows are the largest of the library, so a sheet of these has the most play before jamming.
+absl::StatusOr<ShapeSource> HexagonalPrismFrame(const FrameParameters& parameters) {
+  RETURN_IF_ERROR(CheckFrame(parameters));
+  const double e = parameters.edge_length;
+  RETURN_IF_ERROR(CheckWindow("hexagonal prism frame", "square side", 0.5 * e, parameters.bar_radius));
+  std::vector<Eigen::Vector3d> vertices = RegularPolygon(6, e, -0.5 * e);
+  for (const Eigen::Vector3d& v : RegularPolygon(6, e, 0.5 * e)) vertices.push_back(v);
+  return BarUnion("hexagonal_prism_frame", EdgeBars(vertices, PrismEdges(6), parameters.bar_radius));
+}
+
+// Interlocking (Fig. 4.3, our reading): a planar square ring of side `edge_length` in the x-y
+// plane -- the classic chain-mail link. In a sheet, rings lie alternately in the sheet plane and
+// upright, each upright ring threaded through two flat neighbours' windows (European 4-in-1
+// mail); the only frame whose links are single windows, so it bends most freely when unjammed.
+absl::StatusOr<ShapeSource> SquareRing(const FrameParameters& parameters) {
+  RETURN_IF_ERROR(CheckFrame(parameters));
+  const double half = 0.5 * parameters.edge_length;
+  RETURN_IF_ERROR(CheckWindow("square ring", "square", half, parameters.bar_radius));
+  const std::vector<Eigen::Vector3d> vertices = {
+      {half, half, 0}, {-half, half, 0}, {-half, -half, 0}, {half, -half, 0}};
+  const std::vector<std::pair<int, int>> edges = {{0, 1}, {1, 2}, {2, 3}, {3, 0}};
+  return BarUnion("square_ring", EdgeBars(vertices, edges, parameters.bar_radius));
 }
 
 absl::StatusOr<ShapeSource> YadeSuperellipsoidSource() {

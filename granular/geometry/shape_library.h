@@ -74,6 +74,17 @@ absl::StatusOr<ShapeSource> OctahedralFrame(const FrameParameters& parameters);
 // Cubical frame: round bars along the 12 edges of a cube of side `edge_length`, centred at the
 // origin. Same window check on the square faces (half-width edge/2 − r > r).
 absl::StatusOr<ShapeSource> CubicalFrame(const FrameParameters& parameters);
+// The other interlocking designs of Fig. 4.3, same bar radius (how each interlocks: in
+// shape_library.cc). Every edge is `edge_length` long; each refuses windows too small for a
+// neighbour's bar.
+// Regular tetrahedron (6 bars, triangular windows), centroid at the origin.
+absl::StatusOr<ShapeSource> TetrahedralFrame(const FrameParameters& parameters);
+// Upright triangular prism (9 bars: two triangles in z = ±edge/2 and three verticals).
+absl::StatusOr<ShapeSource> TriangularPrismFrame(const FrameParameters& parameters);
+// Upright hexagonal prism (18 bars).
+absl::StatusOr<ShapeSource> HexagonalPrismFrame(const FrameParameters& parameters);
+// Planar square ring in the x-y plane (4 bars).
+absl::StatusOr<ShapeSource> SquareRing(const FrameParameters& parameters);
 
 // ---------------------------------------------------------------------------------------------
 // YADE anchor.

@@ -61,24 +61,28 @@ TEST(ShapeLibraryTest, SandGrainLevelSetShapesHaveTheRequestedSize) {
   }
 }
 
-// Union of 12 round bars (radius r, centre-line length L): it can be no larger than the sum of
-// the capsules, 12 (π r² L + 4/3 π r³), and no smaller than the disjoint parts of the cylinders,
-// 12 π r² (L − 2 r / sin(θ/2)), with θ the smallest angle between bars at a vertex (60° for the
-// octahedron's triangles, 90° for the cube). Grid error: O(h²) curvature bias of thin bars,
-// ~0.9 (h/r)²-relative like a cylinder-sphere, at h = r/4 about 5 %, allowed on top.
-void ExpectFrameVolumeBetweenBounds(const LevelSetShape& shape, double length, double r,
+// Union of n round bars (radius r, centre-line length L): it can be no larger than the sum of
+// the capsules, n (π r² L + 4/3 π r³), and no smaller than the disjoint parts of the cylinders,
+// n π r² (L − 2 r / sin(θ/2)), with θ the smallest angle between bars at a vertex (60° for
+// triangles, 90° for squares). Grid error: O(h²) curvature bias of thin bars, ~0.9 (h/r)²-
+// relative like a cylinder-sphere, at h = r/4 about 5 %, allowed on top.
+void ExpectFrameVolumeBetweenBounds(const LevelSetShape& shape, int bars, double length, double r,
                                     double theta) {
-  const double upper = 12.0 * (kPi * r * r * length + 4.0 / 3.0 * kPi * r * r * r);
-  const double lower = 12.0 * kPi * r * r * (length - 2.0 * r / std::sin(theta / 2));
+  const double upper = bars * (kPi * r * r * length + 4.0 / 3.0 * kPi * r * r * r);
+  const double lower = bars * kPi * r * r * (length - 2.0 * r / std::sin(theta / 2));
   const double volume = shape.mass_properties.volume;
   std::printf("%s volume %.4e in [%.4e, %.4e]\n", shape.name.c_str(), volume, lower, upper);
   constexpr double kGridAllowance = 0.05;
   EXPECT_LT(volume, upper * (1 + kGridAllowance));
   EXPECT_GT(volume, lower * (1 - kGridAllowance));
-  // Cubic symmetry on a symmetric grid: the inertia is isotropic, so no rotation is applied.
+}
+
+// Cubic or tetrahedral symmetry on a symmetric grid: the inertia is isotropic, so no rotation
+// is applied.
+void ExpectIsotropicInertia(const LevelSetShape& shape) {
   const Eigen::Vector3d& m = shape.mass_properties.principal_moments_per_density;
-  EXPECT_NEAR(m.minCoeff() / m.maxCoeff(), 1.0, 1e-9);
-  EXPECT_TRUE(shape.rotation_SB.isIdentity(0.0));
+  EXPECT_NEAR(m.minCoeff() / m.maxCoeff(), 1.0, 1e-9) << shape.name;
+  EXPECT_TRUE(shape.rotation_SB.isIdentity(0.0)) << shape.name;
 }
 
 TEST(ShapeLibraryTest, FramesVolumeIsAboutTheSumOfTheirBars) {
@@ -94,14 +98,16 @@ TEST(ShapeLibraryTest, FramesVolumeIsAboutTheSumOfTheirBars) {
   ASSERT_TRUE(octahedron.ok()) << octahedron.status();
   auto octahedral_shape = BuildLevelSetShape(*octahedron, options);
   ASSERT_TRUE(octahedral_shape.ok()) << octahedral_shape.status();
-  ExpectFrameVolumeBetweenBounds(*octahedral_shape, parameters.edge_length, parameters.bar_radius,
-                                 kPi / 3);
+  ExpectFrameVolumeBetweenBounds(*octahedral_shape, 12, parameters.edge_length,
+                                 parameters.bar_radius, kPi / 3);
+  ExpectIsotropicInertia(*octahedral_shape);
   auto cube = CubicalFrame(parameters);
   ASSERT_TRUE(cube.ok()) << cube.status();
   auto cubical_shape = BuildLevelSetShape(*cube, options);
   ASSERT_TRUE(cubical_shape.ok()) << cubical_shape.status();
-  ExpectFrameVolumeBetweenBounds(*cubical_shape, parameters.edge_length, parameters.bar_radius,
-                                 kPi / 2);
+  ExpectFrameVolumeBetweenBounds(*cubical_shape, 12, parameters.edge_length,
+                                 parameters.bar_radius, kPi / 2);
+  ExpectIsotropicInertia(*cubical_shape);
   std::printf("frames built in %.2f s\n",
               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   // Frames are not star-shaped about their centroid (it is outside the bars), so kAuto fell back
@@ -113,6 +119,48 @@ TEST(ShapeLibraryTest, FramesVolumeIsAboutTheSumOfTheirBars) {
             parameters.edge_length / std::sqrt(2.0) + parameters.bar_radius);
 }
 
+TEST(ShapeLibraryTest, TheOtherFig43FramesAreTheirBars) {
+  FrameParameters parameters;
+  parameters.edge_length = 10e-3;
+  parameters.bar_radius = 1.0e-3;
+  LevelSetShapeOptions options;
+  options.grid_spacing = 0.25e-3;  // r/4
+  options.num_surface_nodes = 200;
+  struct Case {
+    absl::StatusOr<ShapeSource> source;
+    int bars;
+    double smallest_angle;
+  };
+  const Case cases[] = {
+      {TetrahedralFrame(parameters), 6, kPi / 3},
+      {TriangularPrismFrame(parameters), 9, kPi / 3},
+      {HexagonalPrismFrame(parameters), 18, kPi / 2},
+      {SquareRing(parameters), 4, kPi / 2},
+  };
+  for (const Case& c : cases) {
+    ASSERT_TRUE(c.source.ok()) << c.source.status();
+    auto shape = BuildLevelSetShape(*c.source, options);
+    ASSERT_TRUE(shape.ok()) << shape.status();
+    ExpectFrameVolumeBetweenBounds(*shape, c.bars, parameters.edge_length, parameters.bar_radius,
+                                   c.smallest_angle);
+    // Every design is centred: its centroid is the origin (to the grid's round-off).
+    EXPECT_LT(shape->mass_properties.centroid.norm(), 0.05 * options.grid_spacing) << shape->name;
+    // Frames are hollow: the centre lies outside the bars.
+    EXPECT_GT(shape->level_set.Value(Eigen::Vector3d::Zero()), 0.0) << shape->name;
+  }
+  auto tetrahedron = BuildLevelSetShape(*cases[0].source, options);
+  ASSERT_TRUE(tetrahedron.ok());
+  // The regular tetrahedron's inertia is isotropic, like the octahedron's and the cube's; the
+  // grid is not tetrahedrally symmetric, so to the grid's discretisation only.
+  const Eigen::Vector3d& m = tetrahedron->mass_properties.principal_moments_per_density;
+  EXPECT_NEAR(m.minCoeff() / m.maxCoeff(), 1.0, 2e-3);
+  // The square ring's axis (z) is its largest moment, twice the in-plane ones (a thin ring).
+  auto ring = BuildLevelSetShape(*cases[3].source, options);
+  ASSERT_TRUE(ring.ok());
+  const Eigen::Vector3d& ring_m = ring->mass_properties.principal_moments_per_density;
+  EXPECT_NEAR(ring_m.maxCoeff() / ring_m.minCoeff(), 2.0, 0.1);
+}
+
 TEST(ShapeLibraryTest, FramesRejectWindowsTooSmallToInterlock) {
   FrameParameters parameters;
   parameters.edge_length = 3e-3;
@@ -122,6 +170,15 @@ TEST(ShapeLibraryTest, FramesRejectWindowsTooSmallToInterlock) {
   EXPECT_FALSE(CubicalFrame(parameters).ok());
   EXPECT_TRUE(OctahedralFrame(FrameParameters{}).ok());
   EXPECT_TRUE(CubicalFrame(FrameParameters{}).ok());
+  parameters.edge_length = 3e-3;  // triangular windows: inradius 0.87 mm − r < r
+  EXPECT_FALSE(TetrahedralFrame(parameters).ok());
+  EXPECT_FALSE(TriangularPrismFrame(parameters).ok());
+  parameters.edge_length = 1.9e-3;  // square windows: half-width 0.95 mm − r < r
+  EXPECT_FALSE(HexagonalPrismFrame(parameters).ok());
+  EXPECT_FALSE(SquareRing(parameters).ok());
+  for (auto* make : {&TetrahedralFrame, &TriangularPrismFrame, &HexagonalPrismFrame, &SquareRing}) {
+    EXPECT_TRUE((*make)(FrameParameters{}).ok());
+  }
 }
 
 // The YADE anchor: grid 31 × 25 × 21 at 0.05 mm, 102 surface nodes, volume vs the beta-function

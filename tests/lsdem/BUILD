@@ -42,4 +42,5 @@ cc_library(
     "resting_cube_test",
     "determinism_test",
     "frame_interlock_test",
+    "ring_interlock_test",
 ]]

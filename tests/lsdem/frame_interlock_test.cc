@@ -113,15 +113,8 @@ FramePose HookedPose(double side) {
   return pose;
 }
 
-// World pose of a body whose source frame S (the bar coordinates of BarsInBody) is placed by
-// `pose`: x_W = R x_S + X with x_S = centroid_S + rotation_SB x_B, so the body sits at
-// R centroid_S + X with orientation R rotation_SB (the frame's isotropic inertia leaves its
-// principal axes to the degenerate-moment rule, so rotation_SB is not assumed).
 Pose ToPose(const LevelSetShape& shape, const FramePose& pose) {
-  Pose result;
-  result.position_W = pose.rotation * shape.centroid_S + pose.position;
-  result.orientation_WB = Eigen::Quaterniond(pose.rotation * shape.rotation_SB).normalized();
-  return result;
+  return lsdem_test::PlaceSourceFrame(shape, pose.rotation, pose.position);
 }
 
 LevelSetShape FrameShape() {

@@ -54,6 +54,18 @@ inline void AddBody(const std::vector<LevelSetShape>& table, int k, int64_t id,
                              ShapeMoments(shape, density, thickness), 0, group);
 }
 
+// World pose of a body whose source frame S (the coordinates its ShapeSource was written in) is
+// turned by `rotation` and moved by `position`: x_W = R x_S + X with x_S = centroid_S +
+// rotation_SB x_B. Degenerate principal moments leave rotation_SB to the shape builder, so it
+// is never assumed to be the identity.
+inline Pose PlaceSourceFrame(const LevelSetShape& shape, const Eigen::Matrix3d& rotation,
+                             const Eigen::Vector3d& position) {
+  Pose pose;
+  pose.position_W = rotation * shape.centroid_S + position;
+  pose.orientation_WB = Eigen::Quaterniond(rotation * shape.rotation_SB).normalized();
+  return pose;
+}
+
 }  // namespace lsdem_test
 }  // namespace granular
 
