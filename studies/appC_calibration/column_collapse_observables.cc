@@ -73,10 +73,16 @@ absl::StatusOr<std::map<std::string, double>> ColumnCollapseObservables(const Sn
     pile_height = std::max(pile_height, height);
     const int crest = static_cast<int>(std::max_element(top.begin(), top.end()) - top.begin());
     for (int side = 0; side < 2; ++side) {
+      // The flank is the slope that runs down from the crest: walk outwards and stop at the
+      // toe, the first bin below the lower fraction. Beads beyond it -- a stray pair stacked
+      // out on the plate -- are not part of the slope a photograph shows, and one such bin
+      // inside the height window would swing the fit (paper scale, mu_r = 0.2: 5.4 deg on one
+      // flank against 13 deg on its neighbour).
       std::vector<double> xs, zs;
-      for (int bin = 0; bin < bins; ++bin) {
-        if ((side == 0) != (bin < crest)) continue;
-        if (top[bin] < kLowerFraction * height || top[bin] > kUpperFraction * height) continue;
+      const int step = side == 0 ? -1 : 1;
+      for (int bin = crest + step; bin >= 0 && bin < bins; bin += step) {
+        if (top[bin] < kLowerFraction * height) break;
+        if (top[bin] > kUpperFraction * height) continue;
         xs.push_back(low + (bin + 0.5) * mean_diameter);
         zs.push_back(top[bin]);
       }

@@ -15,7 +15,9 @@ namespace granular {
 // Side-view silhouette rule: project the free particles onto the x-z (and y-z) plane, take the
 // highest particle top z + r in bins one mean diameter wide, and fit a straight line to each
 // flank's bins whose silhouette lies between 20% and 80% of the pile height (this excludes the
-// rounded crest and the one-grain-thick toe). theta_r is the mean of the four flank angles.
+// rounded crest and the one-grain-thick toe); a flank runs from the crest outwards and ends at
+// its toe, the first bin below 20%, so beads strewn beyond it do not count. theta_r is the
+// mean of the four flank angles.
 // Heights are measured from the pile's base as a photograph of it shows: the mean top (z + r)
 // of the fixed (glued) beads under it, or `plate_z` [m] when there are none. Measured from the
 // bare plate instead, the first free layer resting on the glued beads (~2 d above the plate)

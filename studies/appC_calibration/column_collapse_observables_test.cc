@@ -68,6 +68,21 @@ TEST(ColumnCollapseObservables, TheOneBeadTailDoesNotFlattenTheAngle) {
   EXPECT_NEAR(observables->at("angle_of_repose_deg"), 12.0, 1.0);
 }
 
+TEST(ColumnCollapseObservables, BeadsStrewnBeyondTheToeDoNotCount) {
+  // A 15-degree cone 10 d high, and beyond its toe a stack of four beads on the plate: its top
+  // lies inside the 20-80% window, but it is not on the slope.
+  const double height = 10 * kDiameter;
+  const double toe = height / std::tan(15.0 * kPi / 180.0);
+  Snapshot pile = ConePile(15.0, height, toe);
+  for (int k = 0; k < 4; ++k) {
+    AddBead(&pile.particles, {-(toe + 8 * kDiameter), 0, kDiameter + (k + 0.5) * kDiameter}, false);
+  }
+  const auto observables = ColumnCollapseObservables(pile, 0.0, kDiameter);
+  ASSERT_TRUE(observables.ok()) << observables.status();
+  EXPECT_NEAR(observables->at("flank_angle_x_low_deg"), 15.0, 1.0);
+  EXPECT_NEAR(observables->at("angle_of_repose_deg"), 15.0, 1.0);
+}
+
 TEST(ColumnCollapseObservables, WithoutGluedBeadsTheBaseIsThePlate) {
   Snapshot pile = ConePile(20.0, 15 * kDiameter, 45 * kDiameter);
   ParticleFrame& frame = pile.particles;
