@@ -76,6 +76,48 @@ TEST(GuardTest, LeavingTheDomainNamesParticleAxisAndPosition) {
       << message;
 }
 
+// With removal on, the leaver is dropped instead (a bead rolling off the plate) and the run goes
+// on; the particle left behind moves exactly as if it had been alone, and a restart from a
+// state saved before the removal drops the leaver at the same step, bit for bit.
+TEST(GuardTest, LeaversAreRemovedWhenAskedAndTheRestGoesOnUnchanged) {
+  Particles particles = TwoSpheres(0.0);
+  particles.velocity[0] = Eigen::Vector3d(0.01, 0.02, 0);  // stays inside, drifting
+  particles.velocity[1] = Eigen::Vector3d(0, 0, 20.0);     // leaves through the top
+  SystemSettings settings = Settings(1e-5);
+  settings.gravity = Eigen::Vector3d(0, 0, -9.81);
+  settings.remove_particles_leaving_domain = true;
+  const PairTable pairs = UniformPairTable(1, RestitutionContact(3000.0, 0.9));
+  DemSystem system(settings, particles, {}, pairs);
+  system.Initialize();
+  DemSystem restarted(settings, particles, {}, pairs);
+  SystemState saved;
+  for (int step = 0; step < 2000; ++step) {
+    ASSERT_TRUE(system.Step().ok()) << "step " << step;
+    // Out at 20 m/s past z = 10 mm + 1 mm margin after ~55 steps: save just before.
+    if (step == 39) saved = system.Save();
+  }
+  ASSERT_EQ(saved.particles.size(), 2);
+  EXPECT_EQ(system.removed_particle_count(), 1);
+  ASSERT_EQ(system.particles().size(), 1);
+  EXPECT_EQ(system.particles().id[0], 7);
+
+  Particles alone;
+  alone.Add(7, particles.position[0], kRadius, particles.mass[0], kSphereInertiaFactor, 0,
+            Particles::kFree);
+  alone.velocity[0] = particles.velocity[0];
+  DemSystem reference(settings, alone, {}, pairs);
+  reference.Initialize();
+  for (int step = 0; step < 2000; ++step) ASSERT_TRUE(reference.Step().ok());
+  EXPECT_EQ(system.particles().position[0], reference.particles().position[0]);
+  EXPECT_EQ(system.particles().velocity[0], reference.particles().velocity[0]);
+
+  restarted.Restore(saved);
+  for (int step = 40; step < 2000; ++step) ASSERT_TRUE(restarted.Step().ok());
+  EXPECT_EQ(restarted.particles().size(), 1);
+  EXPECT_EQ(restarted.particles().position[0], system.particles().position[0]);
+  EXPECT_EQ(restarted.particles().velocity[0], system.particles().velocity[0]);
+}
+
 TEST(GuardTest, NonFiniteStateNamesParticle) {
   Particles particles = TwoSpheres(0.0);
   particles.velocity[0].y() = std::numeric_limits<double>::quiet_NaN();

@@ -503,6 +503,7 @@ absl::StatusOr<BuiltSystem> BuildSystem(const proto::Study& study, const std::st
                                       ? study.guards().max_overlap_fraction_of_radius()
                                       : 0.2;
   settings.max_distance_outside_domain = study.guards().max_distance_outside_domain_m();
+  settings.remove_particles_leaving_domain = study.guards().remove_particles_leaving_domain();
   settings.threads = threads_override > 0 ? threads_override : integrator.threads();
   settings.level_set_contact = LevelSetContactFromStudy(study);
 

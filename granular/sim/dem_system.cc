@@ -217,7 +217,7 @@ void DemSystem::Restore(const SystemState& state) {
   }
   // Forces were saved with the particles: the rebuild must not re-evaluate contacts (that would
   // advance the springs a second time).
-  Rebuild(&histories, &records);
+  Rebuild(&histories, &records, /*remove_leavers=*/false);
 }
 
 DemSystem::RecordMap DemSystem::CollectLevelSetRecords() const {
@@ -257,7 +257,19 @@ DemSystem::CollectPairHistories() const {
   return histories;
 }
 
-void DemSystem::Rebuild(const HistoryMap* saved_histories, const RecordMap* saved_records) {
+bool DemSystem::IsLeaver(int32_t i) const {
+  if (!particles_.is_free(i)) return false;
+  const double margin = OutsideDomainMargin();
+  for (int axis = 0; axis < 3; ++axis) {
+    if (settings_.box.periodic[axis]) continue;
+    const double x = particles_.position[i][axis];
+    if (x < settings_.box.min[axis] - margin || x > settings_.box.max[axis] + margin) return true;
+  }
+  return false;
+}
+
+void DemSystem::Rebuild(const HistoryMap* saved_histories, const RecordMap* saved_records,
+                        bool remove_leavers) {
   HistoryMap histories = saved_histories != nullptr ? *saved_histories : CollectPairHistories();
   RecordMap records = saved_records != nullptr ? *saved_records : CollectLevelSetRecords();
 
@@ -266,20 +278,33 @@ void DemSystem::Rebuild(const HistoryMap* saved_histories, const RecordMap* save
   }
   double max_radius = 0.0;
   for (double r : particles_.radius) max_radius = std::max(max_radius, r);
-  const std::vector<int32_t> order =
+  std::vector<int32_t> order =
       VerletList::SpatialOrder(particles_.position, particles_.id, settings_.box,
                                2.0 * max_radius + settings_.neighbor_skin);
+  if (remove_leavers && settings_.remove_particles_leaving_domain) {
+    // Membrane members never leave: their indices tie the bonds together.
+    std::vector<uint8_t> member(particles_.size(), 0);
+    for (const std::vector<int32_t>& index : membrane_member_index_) {
+      for (int32_t i : index) member[i] = 1;
+    }
+    const size_t before = order.size();
+    order.erase(std::remove_if(order.begin(), order.end(),
+                               [&](int32_t i) { return !member[i] && IsLeaver(i); }),
+                order.end());
+    removed_particle_count_ += static_cast<int64_t>(before - order.size());
+  }
+  // wall slots are permuted (and, for dropped particles, discarded) with the particles below.
   particles_.Permute(order);
   const size_t wall_count = walls_.size();
   if (wall_count > 0) {
-    std::vector<ContactHistory> permuted(wall_history_.size());
+    std::vector<ContactHistory> permuted(order.size() * wall_count);
     for (size_t k = 0; k < order.size(); ++k) {
       for (size_t w = 0; w < wall_count; ++w) {
         permuted[k * wall_count + w] = wall_history_[order[k] * wall_count + w];
       }
     }
     wall_history_.swap(permuted);
-    std::vector<Eigen::Vector3d> permuted_forces(wall_force_.size());
+    std::vector<Eigen::Vector3d> permuted_forces(order.size() * wall_count);
     for (size_t k = 0; k < order.size(); ++k) {
       for (size_t w = 0; w < wall_count; ++w) {
         permuted_forces[k * wall_count + w] = wall_force_[order[k] * wall_count + w];
@@ -287,8 +312,7 @@ void DemSystem::Rebuild(const HistoryMap* saved_histories, const RecordMap* save
     }
     wall_force_.swap(permuted_forces);
     if (has_level_set_) {
-      std::vector<std::vector<LevelSetContactRecord>> permuted_records(
-          level_set_wall_records_.size());
+      std::vector<std::vector<LevelSetContactRecord>> permuted_records(order.size() * wall_count);
       for (size_t k = 0; k < order.size(); ++k) {
         for (size_t w = 0; w < wall_count; ++w) {
           permuted_records[k * wall_count + w].swap(
@@ -741,7 +765,13 @@ absl::Status DemSystem::Step(bool force_rebuild) {
   time_ = static_cast<double>(step_) * dt;
   UpdateWalls();
   const bool wall_moved_far = ApplyPrescribedMotion();
-  if (force_rebuild || moved_far || wall_moved_far) Rebuild(nullptr, nullptr);
+  // A particle that left the domain last step is dropped by this step's rebuild; decided from
+  // the positions alone, so a restarted run drops it at the same step.
+  bool leaver = false;
+  if (settings_.remove_particles_leaving_domain) {
+    for (int32_t i = 0; i < particles_.size() && !leaver; ++i) leaver = IsLeaver(i);
+  }
+  if (force_rebuild || moved_far || wall_moved_far || leaver) Rebuild(nullptr, nullptr);
   ComputeForces(settings_.scheme == IntegratorScheme::kVelocityVerlet ? 0.5 * dt : 0.0);
   return CheckGuards();
 }
@@ -761,7 +791,7 @@ absl::Status DemSystem::CheckGuards() const {
                                             " has a non-finite position, velocity or angular "
                                             "velocity"));
   }
-  if (first_outside_ < n) {
+  if (first_outside_ < n && !settings_.remove_particles_leaving_domain) {
     const int32_t i = first_outside_;
     const Eigen::Vector3d low = settings_.box.min;
     const Eigen::Vector3d high = settings_.box.max;

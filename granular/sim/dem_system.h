@@ -57,6 +57,9 @@ struct SystemSettings {
   double global_damping = 0.0;   // xi [1/s], centered-damped scheme only
   double max_overlap_fraction = 0.2;
   double max_distance_outside_domain = 0.0;  // [m]
+  // A free particle beyond that distance leaves the simulation (at the next step's neighbour
+  // build) instead of stopping the run: a bead rolling off the plate (App. C.1).
+  bool remove_particles_leaving_domain = false;
   int threads = 0;               // 0 = OpenMP default
   // LS-DEM contact rule (LS-LS pairs, LS-wall contacts); unused without LS bodies.
   LevelSetContactSettings level_set_contact;
@@ -156,6 +159,9 @@ class DemSystem {
   // Angular momentum about the centres plus orbital momentum, free particles [kg m²/s].
   Eigen::Vector3d AngularMomentum() const;
   int64_t rebuild_count() const { return rebuild_count_; }
+  // Free particles dropped for leaving the domain (SystemSettings::remove_particles_leaving_domain)
+  // since construction or the last Restore.
+  int64_t removed_particle_count() const { return removed_particle_count_; }
 
   // Observables for time series.
   int32_t free_particle_count() const;
@@ -175,7 +181,12 @@ class DemSystem {
   using HistoryMap = absl::flat_hash_map<std::pair<int64_t, int64_t>, ContactHistory>;
   using RecordMap =
       absl::flat_hash_map<std::pair<int64_t, int64_t>, std::vector<LevelSetContactRecord>>;
-  void Rebuild(const HistoryMap* saved_histories, const RecordMap* saved_records);
+  // With `remove_leavers` (and the setting on) free particles beyond the domain margin are
+  // dropped; Restore passes false so a restart rebuilds exactly like the original run.
+  void Rebuild(const HistoryMap* saved_histories, const RecordMap* saved_records,
+               bool remove_leavers = true);
+  // True if a free particle (not a membrane member) lies beyond the domain margin.
+  bool IsLeaver(int32_t i) const;
   // Evaluates all forces; with `closing_half_kick` > 0 also applies velocity Verlet's closing
   // half kick in the same pass and records the first particle breaking a guard.
   void ComputeForces(double closing_half_kick);
@@ -246,6 +257,7 @@ class DemSystem {
   double time_ = 0.0;
   int64_t step_ = 0;
   int64_t rebuild_count_ = 0;
+  int64_t removed_particle_count_ = 0;
   // Largest overlap / min radius seen in the last force evaluation, and where.
   double worst_overlap_ratio_ = 0.0;
   int64_t worst_overlap_pair_ = -1;

@@ -112,7 +112,7 @@ struct Particles {
  private:
   template <typename T>
   static void PermuteArray(const std::vector<int32_t>& order, std::vector<T>& values) {
-    std::vector<T> permuted(values.size());
+    std::vector<T> permuted(order.size());
     for (size_t k = 0; k < order.size(); ++k) permuted[k] = values[order[k]];
     values.swap(permuted);
   }
