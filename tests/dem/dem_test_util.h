@@ -5,6 +5,7 @@
 #define TESTS_DEM_DEM_TEST_UTIL_H_
 
 #include <cmath>
+#include <cstring>
 #include <utility>
 #include <vector>
 
@@ -72,6 +73,12 @@ inline WallEntry PlaneWall(const std::string& name, const Eigen::Vector3d& point
 }
 
 // A closed (non-periodic) box of half-width `half` around the origin.
+// Bitwise equality of two arrays (determinism tests: "the same bits", not "close").
+template <typename T>
+bool SameBits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
+
 inline PeriodicBox OpenBox(double half) {
   PeriodicBox box;
   box.min = Eigen::Vector3d::Constant(-half);

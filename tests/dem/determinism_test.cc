@@ -65,10 +65,7 @@ Trajectory RunFallingPile(int threads) {
   return result;
 }
 
-bool SameBits(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b) {
-  return a.size() == b.size() &&
-         std::memcmp(a.data(), b.data(), a.size() * sizeof(Eigen::Vector3d)) == 0;
-}
+using dem_test::SameBits;
 
 void ExpectIdentical(const Trajectory& a, const Trajectory& b, const char* what) {
   EXPECT_TRUE(SameBits(a.positions, b.positions)) << what << ": positions differ";

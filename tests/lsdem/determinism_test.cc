@@ -137,10 +137,7 @@ Result RunPile(LevelSetContactRule rule, int threads, int checkpoint_step = 0) {
   return result;
 }
 
-template <typename T>
-bool SameBits(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
-}
+using dem_test::SameBits;
 
 void ExpectIdentical(const Result& a, const Result& b, const char* what) {
   EXPECT_TRUE(SameBits(a.positions, b.positions)) << what << ": positions differ";
