@@ -85,14 +85,24 @@ void ExpectIsotropicInertia(const LevelSetShape& shape) {
   EXPECT_TRUE(shape.rotation_SB.isIdentity(0.0)) << shape.name;
 }
 
-TEST(ShapeLibraryTest, FramesVolumeIsAboutTheSumOfTheirBars) {
-  // Thicker bars than the defaults keep the test grid small (2 cores); the geometry is the same.
+// Thicker bars than the defaults keep the test grids small (2 cores); the geometry is the same.
+FrameParameters ThickBarFrame() {
   FrameParameters parameters;
   parameters.edge_length = 10e-3;
   parameters.bar_radius = 1.0e-3;
+  return parameters;
+}
+
+LevelSetShapeOptions FrameGrid(int nodes) {
   LevelSetShapeOptions options;
   options.grid_spacing = 0.25e-3;  // r/4
-  options.num_surface_nodes = 300;
+  options.num_surface_nodes = nodes;
+  return options;
+}
+
+TEST(ShapeLibraryTest, FramesVolumeIsAboutTheSumOfTheirBars) {
+  const FrameParameters parameters = ThickBarFrame();
+  const LevelSetShapeOptions options = FrameGrid(300);
   const auto start = std::chrono::steady_clock::now();
   auto octahedron = OctahedralFrame(parameters);
   ASSERT_TRUE(octahedron.ok()) << octahedron.status();
@@ -120,12 +130,8 @@ TEST(ShapeLibraryTest, FramesVolumeIsAboutTheSumOfTheirBars) {
 }
 
 TEST(ShapeLibraryTest, TheOtherFig43FramesAreTheirBars) {
-  FrameParameters parameters;
-  parameters.edge_length = 10e-3;
-  parameters.bar_radius = 1.0e-3;
-  LevelSetShapeOptions options;
-  options.grid_spacing = 0.25e-3;  // r/4
-  options.num_surface_nodes = 200;
+  const FrameParameters parameters = ThickBarFrame();
+  const LevelSetShapeOptions options = FrameGrid(200);
   struct Case {
     absl::StatusOr<ShapeSource> source;
     int bars;
