@@ -33,3 +33,30 @@ sh_binary(
     ],
     tags = ["benchmark"],
 )
+
+cc_binary(
+    name = "lsdem_workload",
+    srcs = ["lsdem_workload.cc"],
+    tags = ["benchmark"],
+    deps = [
+        "//granular/sim:build_system",
+        "//granular/sim:study_config",
+        "@system_libs//:absl",
+        "@system_libs//:eigen",
+    ],
+)
+
+# The YADE LS-DEM comparison (issue 6) and this engine's frame and 2D-grain settles. Needs
+# `bash tools/setup.sh --with-peers` (YADE 2023.02a).
+sh_binary(
+    name = "vs_yade_lsdem",
+    srcs = ["vs_yade_lsdem.sh"],
+    data = [
+        "configs/lsdem_frames.pbtxt",
+        "configs/lsdem_grains_2d.pbtxt",
+        "configs/yade_lsdem.pbtxt",
+        "vs_yade_lsdem.py",
+        ":lsdem_workload",
+    ],
+    tags = ["benchmark"],
+)

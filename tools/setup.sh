@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages pinned in third_party/debian_packages.lock (exact versions) when
 # they are missing or differ. Safe to run repeatedly; does nothing when all are in place.
-# Usage: bash tools/setup.sh [--with-peers]   (--with-peers adds LIGGGHTS/Open MPI for benchmarks)
+# Usage: bash tools/setup.sh [--with-peers]   (--with-peers adds LIGGGHTS/Open MPI/YADE for benchmarks)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 lock=third_party/debian_packages.lock

@@ -71,7 +71,10 @@ bool BoundingSpheresOverlap(const LevelSetShape& first, const Pose& pose_first,
                             const LevelSetShape& second, const Pose& pose_second);
 
 // Clears `points` and fills it per `options.rule`; returns the number of points (0: no contact).
-// Nodes outside the slave's bounding sphere are skipped without a level-set lookup.
+// Early rejection, all exact (the points are those of a plain loop over every node, in key
+// order): bounding spheres, then the oriented reach boxes (level_set_shape.h) of the pair; per
+// direction, node clusters whose bounding sphere misses the slave's reach box or bounding
+// sphere, then per node the reach box and bounding sphere before the level-set lookup.
 int DetectLevelSetContact(const LevelSetShape& first, const Pose& pose_first,
                           const LevelSetShape& second, const Pose& pose_second,
                           const LevelSetContactOptions& options,

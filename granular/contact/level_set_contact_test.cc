@@ -2,12 +2,14 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <set>
 #include <vector>
 
 #include "granular/common/constants.h"
 #include "granular/geometry/level_set_shape.h"
 #include "granular/geometry/shape_sources.h"
+#include "Eigen/Geometry"
 #include "gtest/gtest.h"
 
 namespace granular {
@@ -199,6 +201,82 @@ TEST(LevelSetContactTest, DisksInTwoDimensions) {
   EXPECT_NEAR(points[0].overlap, kOverlap, 2.0 * 2.0 * kSpacing * kSpacing / (8.0 * kRadius));
   EXPECT_LT((points[0].normal_W + axis).norm(), kNormalTolerance);
   EXPECT_EQ(points[0].normal_W.z(), 0.0);
+}
+
+// The early rejections (reach boxes, node clusters, gradient only where φ < 0) must not change
+// the result: every rule gives the points of a plain loop over all nodes of both bodies, for
+// elongated superellipsoids and for an octahedral frame (non-convex, bars) in random poses.
+std::vector<LevelSetContactPoint> PlainNodeLoop(const LevelSetShape& first, const Pose& pose_first,
+                                                const LevelSetShape& second,
+                                                const Pose& pose_second) {
+  std::vector<LevelSetContactPoint> points;
+  for (int direction = 0; direction < 2; ++direction) {
+    const LevelSetShape& master = direction == 0 ? first : second;
+    const LevelSetShape& slave = direction == 0 ? second : first;
+    const Pose& pm = direction == 0 ? pose_first : pose_second;
+    const Pose& ps = direction == 0 ? pose_second : pose_first;
+    for (size_t z = 0; z < master.surface_nodes.size(); ++z) {
+      const Eigen::Vector3d x_W = pm.position_W + pm.orientation_WB * master.surface_nodes.positions[z];
+      const Eigen::Vector3d x_S = ps.orientation_WB.inverse() * (x_W - ps.position_W);
+      const double phi = slave.level_set.Value(x_S);
+      if (!(phi < 0.0)) continue;
+      LevelSetContactPoint point;
+      point.overlap = -phi;
+      point.key = LevelSetContactKey(direction, static_cast<int>(z));
+      points.push_back(point);
+    }
+  }
+  return points;
+}
+
+void ExpectSameAsPlainLoop(const LevelSetShape& shape, double spread, uint32_t seed) {
+  std::srand(seed);
+  auto uniform = [] { return static_cast<double>(std::rand()) / RAND_MAX; };
+  int touching = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    Pose a, b;
+    a.orientation_WB = Eigen::Quaterniond::UnitRandom();
+    b.orientation_WB = Eigen::Quaterniond::UnitRandom();
+    b.position_W = spread * Eigen::Vector3d(uniform() - 0.5, uniform() - 0.5, uniform() - 0.5);
+    std::vector<LevelSetContactPoint> points;
+    LevelSetContactOptions options;
+    options.rule = LevelSetContactRule::kSumOverNodes;
+    DetectLevelSetContact(shape, a, shape, b, options, &points);
+    const std::vector<LevelSetContactPoint> expected = PlainNodeLoop(shape, a, shape, b);
+    ASSERT_EQ(points.size(), expected.size()) << "trial " << trial;
+    for (size_t p = 0; p < points.size(); ++p) {
+      EXPECT_EQ(points[p].key, expected[p].key);
+      // Same interpolant; the plain loop maps nodes by quaternions instead of matrices.
+      EXPECT_NEAR(points[p].overlap, expected[p].overlap, 1e-12 * shape.bounding_radius);
+    }
+    touching += !points.empty();
+  }
+  EXPECT_GT(touching, 30);  // the poses exercise contacts, not only rejections
+}
+
+TEST(LevelSetContactTest, EarlyRejectionKeepsEveryPenetratingNodeOfSuperellipsoids) {
+  LevelSetShapeOptions options;
+  options.grid_spacing = 0.05e-3;
+  options.num_surface_nodes = 102;
+  auto shape = BuildLevelSetShape(
+      *Superellipsoid(Eigen::Vector3d(0.70e-3, 0.55e-3, 0.45e-3), 0.5, 0.5), options);
+  ASSERT_TRUE(shape.ok()) << shape.status();
+  ExpectSameAsPlainLoop(*shape, 2.2e-3, 1);
+}
+
+TEST(LevelSetContactTest, EarlyRejectionKeepsEveryPenetratingNodeOfFrames) {
+  LevelSetShapeOptions options;
+  options.grid_spacing = 0.5e-3;
+  options.num_surface_nodes = 600;
+  std::vector<Bar> bars;
+  const double a = 5e-3;
+  const Eigen::Vector3d v[6] = {{a, 0, 0}, {-a, 0, 0}, {0, a, 0}, {0, -a, 0}, {0, 0, a}, {0, 0, -a}};
+  for (int i = 0; i < 6; ++i)
+    for (int j = i + 1; j < 6; ++j)
+      if ((v[i] + v[j]).norm() > 1e-9) bars.push_back({v[i], v[j], 0.6e-3});
+  auto shape = BuildLevelSetShape(*BarUnion("frame", bars), options);
+  ASSERT_TRUE(shape.ok()) << shape.status();
+  ExpectSameAsPlainLoop(*shape, 14e-3, 2);
 }
 
 }  // namespace

@@ -89,22 +89,20 @@ absl::StatusOr<LevelSet> LevelSet::Sample(
   return Create(dimension, origin, spacing, counts, std::move(values));
 }
 
-Eigen::Vector3d LevelSet::upper_corner() const {
-  return origin_ + spacing_ * (counts_ - Eigen::Vector3i::Ones()).cast<double>();
-}
+Eigen::Vector3d LevelSet::upper_corner() const { return upper_; }
 
 Eigen::Vector3d LevelSet::NodePosition(int i, int j, int k) const {
   return origin_ + spacing_ * Eigen::Vector3d(i, j, k);
 }
 
 bool LevelSet::InGrid(const Eigen::Vector3d& p_B) const {
-  const Eigen::Vector3d upper = upper_corner();
   for (int axis = 0; axis < dimension_; ++axis) {
-    if (p_B[axis] < origin_[axis] || p_B[axis] > upper[axis]) return false;
+    if (p_B[axis] < origin_[axis] || p_B[axis] > upper_[axis]) return false;
   }
   return true;
 }
 
+template <bool kOnlyIfNegative>
 double LevelSet::InterpolateInBox(const Eigen::Vector3d& p_B, Eigen::Vector3d* gradient_B) const {
   // Cell index and local coordinates t in [0, 1]; the last cell absorbs the far faces.
   int cell[3] = {0, 0, 0};
@@ -123,7 +121,7 @@ double LevelSet::InterpolateInBox(const Eigen::Vector3d& p_B, Eigen::Vector3d* g
     const double c11 = NodeValue(cell[0] + 1, cell[1] + 1, 0);
     const double value = (1 - tx) * (1 - ty) * c00 + tx * (1 - ty) * c10 + (1 - tx) * ty * c01 +
                          tx * ty * c11;
-    if (gradient_B != nullptr) {
+    if (gradient_B != nullptr && (!kOnlyIfNegative || value < 0.0)) {
       *gradient_B = Eigen::Vector3d(((1 - ty) * (c10 - c00) + ty * (c11 - c01)) / spacing_,
                                     ((1 - tx) * (c01 - c00) + tx * (c11 - c10)) / spacing_, 0.0);
     }
@@ -140,7 +138,7 @@ double LevelSet::InterpolateInBox(const Eigen::Vector3d& p_B, Eigen::Vector3d* g
   const double c01 = c001 + tx * (c101 - c001), c11 = c011 + tx * (c111 - c011);
   const double c0 = c00 + ty * (c10 - c00), c1 = c01 + ty * (c11 - c01);
   const double value = c0 + tz * (c1 - c0);
-  if (gradient_B != nullptr) {
+  if (gradient_B != nullptr && (!kOnlyIfNegative || value < 0.0)) {
     const double dx00 = c100 - c000, dx10 = c110 - c010, dx01 = c101 - c001, dx11 = c111 - c011;
     const double dx0 = dx00 + ty * (dx10 - dx00), dx1 = dx01 + ty * (dx11 - dx01);
     const double dx = dx0 + tz * (dx1 - dx0);
@@ -152,21 +150,31 @@ double LevelSet::InterpolateInBox(const Eigen::Vector3d& p_B, Eigen::Vector3d* g
   return value;
 }
 
+double LevelSet::ValueAndGradientIfNegative(const Eigen::Vector3d& p_B,
+                                            Eigen::Vector3d* gradient_B) const {
+  if (InGrid(p_B)) {
+    Eigen::Vector3d in_plane = p_B;
+    if (dimension_ == 2) in_plane.z() = origin_.z();
+    return InterpolateInBox<true>(in_plane, gradient_B);
+  }
+  // Outside the grid φ > 0 (the boundary nodes are positive); no gradient is needed.
+  return ValueAndGradient(p_B, nullptr);
+}
+
 double LevelSet::ValueAndGradient(const Eigen::Vector3d& p_B, Eigen::Vector3d* gradient_B) const {
   Eigen::Vector3d clamped = p_B;
   if (dimension_ == 2) clamped.z() = origin_.z();
-  const Eigen::Vector3d upper = upper_corner();
   for (int axis = 0; axis < dimension_; ++axis) {
-    clamped[axis] = std::clamp(clamped[axis], origin_[axis], upper[axis]);
+    clamped[axis] = std::clamp(clamped[axis], origin_[axis], upper_[axis]);
   }
   Eigen::Vector3d offset = p_B - clamped;
   if (dimension_ == 2) offset.z() = 0.0;
   const double outside = offset.norm();
-  if (outside == 0.0) return InterpolateInBox(clamped, gradient_B);
+  if (outside == 0.0) return InterpolateInBox<false>(clamped, gradient_B);
   // Outside the box: φ(c) + |p − c|; its gradient keeps the box gradient along the axes that
   // were not clamped and adds the unit offset direction.
   Eigen::Vector3d box_gradient;
-  const double value = InterpolateInBox(clamped, &box_gradient) + outside;
+  const double value = InterpolateInBox<false>(clamped, &box_gradient) + outside;
   if (gradient_B != nullptr) {
     for (int axis = 0; axis < 3; ++axis) {
       if (offset[axis] != 0.0) box_gradient[axis] = 0.0;

@@ -64,6 +64,9 @@ class LevelSet {
   // sampled distance function). The z component is 0 in 2D.
   double ValueAndGradient(const Eigen::Vector3d& p_B, Eigen::Vector3d* gradient_B) const;
   Eigen::Vector3d Gradient(const Eigen::Vector3d& p_B) const;
+  // As ValueAndGradient (the same bits), but `gradient_B` is written only when φ < 0: contact
+  // detection needs the normal of penetrating nodes only, and most tested nodes are outside.
+  double ValueAndGradientIfNegative(const Eigen::Vector3d& p_B, Eigen::Vector3d* gradient_B) const;
 
   // Central-difference gradient at node (i, j, k) (one-sided on the boundary); used by the
   // surface-delta quadratures in mass_properties and surface_nodes.
@@ -76,9 +79,14 @@ class LevelSet {
         origin_(origin),
         spacing_(spacing),
         counts_(counts),
-        values_(std::move(values)) {}
+        values_(std::move(values)),
+        upper_(origin_ + spacing_ * (counts_ - Eigen::Vector3i::Ones()).cast<double>()) {
+    if (dimension_ == 2) upper_.z() = origin_.z();
+  }
 
-  // Interpolation inside the box (p already clamped).
+  // Interpolation inside the box (p already clamped); with `only_if_negative` the gradient is
+  // written only when the value is < 0.
+  template <bool kOnlyIfNegative>
   double InterpolateInBox(const Eigen::Vector3d& p_B, Eigen::Vector3d* gradient_B) const;
 
   int dimension_ = 3;
@@ -86,6 +94,7 @@ class LevelSet {
   double spacing_ = 0.0;
   Eigen::Vector3i counts_ = Eigen::Vector3i::Zero();
   std::vector<double> values_;
+  Eigen::Vector3d upper_ = Eigen::Vector3d::Zero();  // upper_corner(), cached
 };
 
 // A grid that covers [box_min, box_max] with `padding_cells` extra cells on every side, aligned so

@@ -63,6 +63,58 @@ absl::StatusOr<LevelSet> SampleOnCoveringGrid(const ShapeSource& source,
 
 }  // namespace
 
+void BuildNodeClusters(LevelSetShape* shape) {
+  const std::vector<Eigen::Vector3d>& nodes = shape->surface_nodes.positions;
+  shape->cluster_nodes.clear();
+  shape->cluster_begin.clear();
+  shape->cluster_centre.clear();
+  shape->cluster_radius.clear();
+  if (nodes.empty()) return;
+  // Morton code of each node on a 2^10 lattice over the nodes' bounding box.
+  Eigen::Vector3d lo = nodes.front(), hi = nodes.front();
+  for (const Eigen::Vector3d& x : nodes) {
+    lo = lo.cwiseMin(x);
+    hi = hi.cwiseMax(x);
+  }
+  constexpr int kBits = 10;
+  const Eigen::Vector3d extent = (hi - lo).cwiseMax(Eigen::Vector3d::Constant(1e-300));
+  auto spread = [](uint64_t v) {  // bits b -> 3b
+    uint64_t out = 0;
+    for (int b = 0; b < kBits; ++b) out |= ((v >> b) & 1u) << (3 * b);
+    return out;
+  };
+  std::vector<std::pair<uint64_t, int32_t>> order(nodes.size());
+  for (size_t z = 0; z < nodes.size(); ++z) {
+    uint64_t code = 0;
+    for (int axis = 0; axis < 3; ++axis) {
+      const double u = (nodes[z][axis] - lo[axis]) / extent[axis];
+      const uint64_t q = static_cast<uint64_t>(
+          std::clamp(u, 0.0, 1.0) * static_cast<double>((1 << kBits) - 1) + 0.5);
+      code |= spread(q) << axis;
+    }
+    order[z] = {code, static_cast<int32_t>(z)};
+  }
+  std::sort(order.begin(), order.end());
+  for (const auto& entry : order) shape->cluster_nodes.push_back(entry.second);
+  for (size_t begin = 0; begin < order.size(); begin += kNodesPerCluster) {
+    const size_t end = std::min(order.size(), begin + kNodesPerCluster);
+    Eigen::Vector3d box_lo = nodes[order[begin].second], box_hi = box_lo;
+    for (size_t m = begin; m < end; ++m) {
+      box_lo = box_lo.cwiseMin(nodes[order[m].second]);
+      box_hi = box_hi.cwiseMax(nodes[order[m].second]);
+    }
+    const Eigen::Vector3d centre = 0.5 * (box_lo + box_hi);
+    double radius = 0.0;
+    for (size_t m = begin; m < end; ++m) {
+      radius = std::max(radius, (nodes[order[m].second] - centre).norm());
+    }
+    shape->cluster_begin.push_back(static_cast<int32_t>(begin));
+    shape->cluster_centre.push_back(centre);
+    shape->cluster_radius.push_back(radius);
+  }
+  shape->cluster_begin.push_back(static_cast<int32_t>(order.size()));
+}
+
 absl::StatusOr<LevelSetShape> BuildLevelSetShape(const ShapeSource& source,
                                                  const LevelSetShapeOptions& options) {
   const int d = source.dimension;
@@ -190,6 +242,31 @@ absl::StatusOr<LevelSetShape> BuildLevelSetShape(const ShapeSource& source,
     }
   }
   shape.bounding_radius = radius;
+  // The reach box: the surface nodes and every cell with a negative corner (the interpolant can
+  // only be negative there), so it is exact for early rejection like the bounding radius.
+  Eigen::Vector3d box_min = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d box_max = -box_min;
+  for (const Eigen::Vector3d& node : shape.surface_nodes.positions) {
+    box_min = box_min.cwiseMin(node);
+    box_max = box_max.cwiseMax(node);
+  }
+  Eigen::Vector3d cell = Eigen::Vector3d::Constant(ls.spacing());
+  if (d == 2) cell.z() = 0.0;
+  for (int k = 0; k < ls.counts().z(); ++k) {
+    for (int j = 0; j < ls.counts().y(); ++j) {
+      for (int i = 0; i < ls.counts().x(); ++i) {
+        if (ls.NodeValue(i, j, k) < 0.0) {
+          const Eigen::Vector3d x = ls.NodePosition(i, j, k);
+          box_min = box_min.cwiseMin(x - cell);
+          box_max = box_max.cwiseMax(x + cell);
+        }
+      }
+    }
+  }
+  if (d == 2) box_min.z() = box_max.z() = 0.0;
+  shape.reach_box_min = box_min;
+  shape.reach_box_max = box_max;
+  BuildNodeClusters(&shape);
   return shape;
 }
 

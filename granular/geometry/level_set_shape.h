@@ -9,7 +9,9 @@
 #ifndef GRANULAR_GEOMETRY_LEVEL_SET_SHAPE_H_
 #define GRANULAR_GEOMETRY_LEVEL_SET_SHAPE_H_
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "Eigen/Core"
 #include "absl/status/statusor.h"
@@ -45,10 +47,30 @@ struct LevelSetShape {
   // interpolated φ < 0 (all negative nodes plus one cell diagonal), so two particles whose centres
   // are farther apart than the sum of their radii cannot have a penetrating node [m].
   double bounding_radius = 0.0;
+  // Body-frame box containing every surface node and every point where the interpolated φ < 0
+  // (the cells with a negative corner); tighter than the sphere for elongated shapes and bars,
+  // used for pair (oriented-box) and per-node early rejection [m]. z = 0 in 2D.
+  Eigen::Vector3d reach_box_min = Eigen::Vector3d::Zero();
+  Eigen::Vector3d reach_box_max = Eigen::Vector3d::Zero();
+  // The surface nodes in spatially compact clusters (consecutive in Morton order of their
+  // positions, kNodesPerCluster each) so contact detection can skip a whole cluster whose
+  // bounding sphere misses the other body's reach box: cluster c holds the node indices
+  // cluster_nodes[cluster_begin[c] .. cluster_begin[c + 1]), all within cluster_radius[c] of
+  // cluster_centre[c] (body frame). Empty: no clusters (every node is tested).
+  std::vector<int32_t> cluster_nodes;
+  std::vector<int32_t> cluster_begin;
+  std::vector<Eigen::Vector3d> cluster_centre;
+  std::vector<double> cluster_radius;
   // Where the body frame sits in the source frame: x_S = centroid_S + rotation_SB x_B.
   Eigen::Vector3d centroid_S = Eigen::Vector3d::Zero();
   Eigen::Matrix3d rotation_SB = Eigen::Matrix3d::Identity();
 };
+
+inline constexpr int kNodesPerCluster = 8;
+
+// Fills the cluster fields of `shape` from its surface nodes and reach box (BuildLevelSetShape
+// calls it; call it again after replacing the nodes).
+void BuildNodeClusters(LevelSetShape* shape);
 
 absl::StatusOr<LevelSetShape> BuildLevelSetShape(const ShapeSource& source,
                                                  const LevelSetShapeOptions& options);

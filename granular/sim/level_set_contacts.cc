@@ -161,7 +161,8 @@ LevelSetContactResult LevelSetWallContact(const ContactBody& body, const Wall& w
   GRANULAR_CHECK(body.shape != nullptr, "LevelSetWallContact: needs a level-set body");
   LevelSetContactResult result;
   const Eigen::Vector3d& centre = body.pose.position_W;
-  const double centre_distance = wall.Proximity(centre).distance;
+  const WallProximity centre_proximity = wall.Proximity(centre);
+  const double centre_distance = centre_proximity.distance;
   // Nodes lie within the bounding radius of the centre: a wall farther away cannot touch.
   if (!(centre_distance > 0.0) || centre_distance >= body.shape->bounding_radius) {
     records->clear();
@@ -173,11 +174,40 @@ LevelSetContactResult LevelSetWallContact(const ContactBody& body, const Wall& w
   auto relative_velocity_at = [&](const Eigen::Vector3d& point) -> Eigen::Vector3d {
     return PointVelocity(body, point) - wall.VelocityAt(point, time);
   };
+  // A plane's signed distance is affine, d(c + R x_B) = d(c) + (Rᵀ n)·x_B, so the reach box
+  // (level_set_shape.h) bounds every node's distance from below: no node can touch when the
+  // box's lowest corner is in front. Surviving nodes are screened with that formula and the
+  // wall's own Proximity() is evaluated only where it may be negative (the screen's margin
+  // covers its rounding), so the contacts are those of the plain node loop.
+  const bool plane = wall.shape() == WallShape::kPlane;
+  Eigen::Vector3d normal_B = Eigen::Vector3d::Zero();
+  double screen_margin = 0.0;
+  if (plane) {
+    normal_B = rotation.transpose() * centre_proximity.normal;
+    const Eigen::Vector3d& lo = body.shape->reach_box_min;
+    const Eigen::Vector3d& hi = body.shape->reach_box_max;
+    double lowest = 0.0;
+    for (int axis = 0; axis < 3; ++axis) {
+      lowest += normal_B[axis] * (normal_B[axis] >= 0.0 ? lo[axis] : hi[axis]);
+    }
+    constexpr double kScreenRelativeMargin = 1e-9;
+    screen_margin =
+        kScreenRelativeMargin * (centre.cwiseAbs().maxCoeff() + body.shape->bounding_radius);
+    if (centre_distance + lowest > screen_margin) {
+      records->clear();
+      return result;
+    }
+  }
+  // False when node z certainly does not touch the plane (always true for other walls).
+  auto may_touch = [&](size_t z) {
+    return !plane || centre_distance + normal_B.dot(nodes.positions[z]) <= screen_margin;
+  };
   if (rule == LevelSetContactRule::kMaxPenetration) {
     int deepest = -1;
     double deepest_overlap = 0.0;
     WallProximity deepest_proximity{};
     for (size_t z = 0; z < nodes.size(); ++z) {
+      if (!may_touch(z)) continue;
       const Eigen::Vector3d node_W = centre + rotation * nodes.positions[z];
       const WallProximity proximity = wall.Proximity(node_W);
       if (-proximity.distance > deepest_overlap) {
@@ -200,6 +230,7 @@ LevelSetContactResult LevelSetWallContact(const ContactBody& body, const Wall& w
     size_t cursor = 0;
     const bool weighted = rule == LevelSetContactRule::kAreaWeighted;
     for (size_t z = 0; z < nodes.size(); ++z) {
+      if (!may_touch(z)) continue;
       const Eigen::Vector3d node_W = centre + rotation * nodes.positions[z];
       const WallProximity proximity = wall.Proximity(node_W);
       if (!(proximity.distance < 0.0)) continue;
