@@ -20,11 +20,14 @@ for generation in 1 2 3; do
     sleep 0.01
   done
   if (( generation < 3 )); then
-    before=$(stat -c %Y%N "$checkpoint" 2>/dev/null || true)
-    for _ in $(seq 1 3000); do
-      now=$(stat -c %Y%N "$checkpoint" 2>/dev/null || true)
+    # A new generation replaces the file atomically; its bytes (the step inside) differ. The
+    # modification time is no test: at one-second resolution a fast machine ends the run
+    # (~60 checkpoints in about a second) before it ticks.
+    before=$(cksum < "$checkpoint" 2>/dev/null || true)
+    for _ in $(seq 1 6000); do
+      now=$(cksum < "$checkpoint" 2>/dev/null || true)
       [[ "$now" != "$before" ]] && break
-      sleep 0.01
+      sleep 0.005
     done
   fi
 done
