@@ -341,10 +341,11 @@ void DemSystem::Rebuild(const HistoryMap* saved_histories, const RecordMap* save
     level_set_pair_records_.resize(pair_count);
   }
   const int32_t n = particles_.size();
+  const int32_t block_size = force_block_size();
   crossing_offsets_.assign(n + 1, 0);
   crossing_pairs_.clear();
   for (int32_t j = 0; j < n; ++j) {
-    const int32_t block_begin = (j / kForceBlockSize) * kForceBlockSize;
+    const int32_t block_begin = (j / block_size) * block_size;
     for (int64_t k = list_.transposed_begin(j); k < list_.transposed_begin(j + 1); ++k) {
       const int64_t pair = list_.transposed_pair(k);
       if (list_.first_of(pair) < block_begin) crossing_pairs_.push_back(pair);
@@ -444,7 +445,8 @@ void DemSystem::ComputeForcesImpl(double closing_half_kick) {
   const double dt = settings_.time_step;
   const int32_t n = particles_.size();
   Particles& p = particles_;
-  const int32_t block_count = (n + kForceBlockSize - 1) / kForceBlockSize;
+  const int32_t block_size = force_block_size();
+  const int32_t block_count = (n + block_size - 1) / block_size;
 
   // Phase 1, per block of rows: contacts whose both members lie in the block scatter straight
   // into the block's force/torque accumulators (p.force / p.torque, zeroed first); contacts
@@ -458,8 +460,8 @@ void DemSystem::ComputeForcesImpl(double closing_half_kick) {
     int64_t thread_worst_pair = -1;
 #pragma omp for schedule(dynamic, 1)
     for (int32_t block = 0; block < block_count; ++block) {
-      const int32_t block_begin = block * kForceBlockSize;
-      const int32_t block_end = std::min(n, block_begin + kForceBlockSize);
+      const int32_t block_begin = block * block_size;
+      const int32_t block_end = std::min(n, block_begin + block_size);
       for (int32_t i = block_begin; i < block_end; ++i) {
         p.force[i].setZero();
         p.torque[i].setZero();

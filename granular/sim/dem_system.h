@@ -118,6 +118,13 @@ class DemSystem {
   // Rows of the force loop are processed in blocks of this many particles (see ComputeForces);
   // a constant, so the floating-point association order never depends on the thread count.
   static constexpr int32_t kForceBlockSize = 2048;
+  // Systems with LS bodies use smaller blocks: a body pair costs ~100 sphere pairs (node loops),
+  // so 100 bodies in one 2048-row block left every thread but one idle. Also a constant, fixed
+  // by the system's kind, never by the thread count.
+  static constexpr int32_t kLevelSetForceBlockSize = 16;
+  int32_t force_block_size() const {
+    return has_level_set_ ? kLevelSetForceBlockSize : kForceBlockSize;
+  }
 
   // `shapes` must hold every shape index used by `particles` (CHECK), with their dimension.
   DemSystem(const SystemSettings& settings, Particles particles, std::vector<WallEntry> walls,
