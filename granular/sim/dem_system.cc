@@ -89,7 +89,9 @@ void DemSystem::SetMembranes(std::vector<Membrane> membranes) {
 
 void DemSystem::IndexMembraneMembers() {
   membrane_member_index_.resize(membranes_.size());
+  is_membrane_member_.clear();
   if (membranes_.empty()) return;
+  is_membrane_member_.assign(particles_.size(), 0);
   absl::flat_hash_map<int64_t, int32_t> index_of_id;
   index_of_id.reserve(particles_.size());
   for (int32_t i = 0; i < particles_.size(); ++i) index_of_id[particles_.id[i]] = i;
@@ -105,6 +107,7 @@ void DemSystem::IndexMembraneMembers() {
                                   .c_str());
       }
       index[k] = it->second;
+      is_membrane_member_[it->second] = 1;
     }
   }
 }
@@ -257,15 +260,19 @@ DemSystem::CollectPairHistories() const {
   return histories;
 }
 
-bool DemSystem::IsLeaver(int32_t i) const {
-  if (!particles_.is_free(i)) return false;
+int DemSystem::OutsideAxis(int32_t i) const {
   const double margin = OutsideDomainMargin();
   for (int axis = 0; axis < 3; ++axis) {
     if (settings_.box.periodic[axis]) continue;
     const double x = particles_.position[i][axis];
-    if (x < settings_.box.min[axis] - margin || x > settings_.box.max[axis] + margin) return true;
+    if (x < settings_.box.min[axis] - margin || x > settings_.box.max[axis] + margin) return axis;
   }
-  return false;
+  return -1;
+}
+
+bool DemSystem::IsLeaver(int32_t i) const {
+  const bool member = static_cast<size_t>(i) < is_membrane_member_.size() && is_membrane_member_[i];
+  return particles_.is_free(i) && !member && OutsideAxis(i) >= 0;
 }
 
 void DemSystem::Rebuild(const HistoryMap* saved_histories, const RecordMap* saved_records,
@@ -282,14 +289,8 @@ void DemSystem::Rebuild(const HistoryMap* saved_histories, const RecordMap* save
       VerletList::SpatialOrder(particles_.position, particles_.id, settings_.box,
                                2.0 * max_radius + settings_.neighbor_skin);
   if (remove_leavers && settings_.remove_particles_leaving_domain) {
-    // Membrane members never leave: their indices tie the bonds together.
-    std::vector<uint8_t> member(particles_.size(), 0);
-    for (const std::vector<int32_t>& index : membrane_member_index_) {
-      for (int32_t i : index) member[i] = 1;
-    }
     const size_t before = order.size();
-    order.erase(std::remove_if(order.begin(), order.end(),
-                               [&](int32_t i) { return !member[i] && IsLeaver(i); }),
+    order.erase(std::remove_if(order.begin(), order.end(), [&](int32_t i) { return IsLeaver(i); }),
                 order.end());
     removed_particle_count_ += static_cast<int64_t>(before - order.size());
   }
@@ -793,20 +794,15 @@ absl::Status DemSystem::CheckGuards() const {
                                             " has a non-finite position, velocity or angular "
                                             "velocity"));
   }
-  if (first_outside_ < n && !settings_.remove_particles_leaving_domain) {
+  // With removal on, the step's rebuild has already dropped every free leaver, so what is
+  // still outside here is a membrane member, and that stops the run as before.
+  const int axis = first_outside_ < n ? OutsideAxis(first_outside_) : -1;
+  if (axis >= 0) {
     const int32_t i = first_outside_;
-    const Eigen::Vector3d low = settings_.box.min;
-    const Eigen::Vector3d high = settings_.box.max;
-    const double margin = OutsideDomainMargin();
-    for (int axis = 0; axis < 3; ++axis) {
-      if (settings_.box.periodic[axis]) continue;
-      if (p.position[i][axis] < low[axis] - margin || p.position[i][axis] > high[axis] + margin) {
-        return absl::InternalError(absl::StrCat(
-            "step ", step_, ": particle id ", p.id[i], " left the domain: position[", axis,
-            "] = ", p.position[i][axis], " m, domain [", low[axis], ", ", high[axis],
-            "] m plus margin ", margin, " m"));
-      }
-    }
+    return absl::InternalError(absl::StrCat(
+        "step ", step_, ": particle id ", p.id[i], " left the domain: position[", axis,
+        "] = ", p.position[i][axis], " m, domain [", settings_.box.min[axis], ", ",
+        settings_.box.max[axis], "] m plus margin ", OutsideDomainMargin(), " m"));
   }
   if (worst_overlap_ratio_ > settings_.max_overlap_fraction) {
     const int32_t first = list_.first_of(worst_overlap_pair_);

@@ -192,7 +192,9 @@ class DemSystem {
   // dropped; Restore passes false so a restart rebuilds exactly like the original run.
   void Rebuild(const HistoryMap* saved_histories, const RecordMap* saved_records,
                bool remove_leavers = true);
-  // True if a free particle (not a membrane member) lies beyond the domain margin.
+  // First non-periodic axis along which particle i lies beyond the domain margin, or -1.
+  int OutsideAxis(int32_t i) const;
+  // True if free particle i, not a membrane member, lies beyond the domain margin.
   bool IsLeaver(int32_t i) const;
   // Evaluates all forces; with `closing_half_kick` > 0 also applies velocity Verlet's closing
   // half kick in the same pass and records the first particle breaking a guard.
@@ -274,6 +276,8 @@ class DemSystem {
 
   std::vector<Membrane> membranes_;
   std::vector<std::vector<int32_t>> membrane_member_index_;  // per membrane, per member
+  // Per particle in the current memory order: 1 for membrane members (empty without membranes).
+  std::vector<uint8_t> is_membrane_member_;
   MembraneKinematics membrane_kinematics_;                    // scratch, member order
   MembraneLoads membrane_loads_;                              // scratch, member order
 };
