@@ -45,6 +45,10 @@ enum class LevelSetContactRule { kSumOverNodes, kMaxPenetration, kAreaWeighted }
 struct LevelSetContactOptions {
   LevelSetContactRule rule = LevelSetContactRule::kMaxPenetration;
   bool both_directions = true;
+  // Margin of the per-pair node lists (LevelSetNodeCache) as a fraction of the smaller bounding
+  // radius: larger keeps more nodes per list, smaller rebuilds the lists more often. Affects
+  // only the cost, never the points.
+  double node_cache_margin_fraction = 0.05;
 };
 
 struct LevelSetContactPoint {
@@ -65,6 +69,45 @@ struct LevelSetContactPoint {
   uint64_t key = 0;
 };
 
+// A surface node with, at the list's build, a lower bound on how far it must travel relative to
+// the other body (or wall) before it can penetrate, and its overlap then (−φ, or minus the wall
+// distance; < 0 when apart) [m]. The overlap now is at most `depth` + L × travel.
+struct NodeClearance {
+  double clearance = 0.0;
+  double depth = 0.0;
+  int32_t node = 0;
+};
+
+// What one pair's last full search learnt about where each node is, so that while the bodies
+// have moved little since, only the nodes that may have reached the other body are tested (the
+// temporal coherence of a Verlet list, applied to surface nodes). Each listed node carries its
+// clearance at the build: the largest of its distances to the other's reach box and bounding
+// sphere and φ/L (L the level set's Lipschitz bound). A node is tested once a bound on the
+// travel of every node since the build reaches its clearance; nodes with a clearance above
+// `margin` are not listed, and the lists are rebuilt when the travel bound reaches `margin`.
+// The points returned are therefore exactly those of the full search. Holds no results, so
+// dropping it (a neighbour-list rebuild, a restart) changes nothing but the cost.
+struct LevelSetNodeCache {
+  bool valid = false;
+  Pose pose_first;   // poses at the build
+  Pose pose_second;
+  double margin = 0.0;                  // [m] node travel the lists stay valid for
+  // Per direction (0: nodes of `first`): ascending clearance, then descending depth.
+  std::vector<NodeClearance> nodes[2];
+  int64_t builds = 0;                   // full searches so far (for tests and statistics)
+};
+
+// True when `cache` alone proves that no node of the pair penetrates at these poses (lists valid,
+// travel below the margin and short of every listed clearance): DetectLevelSetContact with it
+// would return no point. Lets a caller skip assembling the pair's state.
+bool NodeCacheRulesOutContact(const LevelSetNodeCache& cache, const LevelSetShape& first,
+                              const Pose& pose_first, const LevelSetShape& second,
+                              const Pose& pose_second, const LevelSetContactOptions& options);
+
+// An upper bound of ‖R(q) − R(q0)‖ (operator norm, = 2 sin(θ/2) for the rotation θ between the
+// two orientations): a body-frame point at radius r has moved at most that times r.
+double RotationChangeBound(const Eigen::Quaterniond& q0, const Eigen::Quaterniond& q);
+
 // Bounding-sphere test used for early rejection: false when the centres are farther apart than
 // the sum of the bounding radii, in which case no node can penetrate (level_set_shape.h).
 bool BoundingSpheresOverlap(const LevelSetShape& first, const Pose& pose_first,
@@ -75,10 +118,14 @@ bool BoundingSpheresOverlap(const LevelSetShape& first, const Pose& pose_first,
 // order): bounding spheres, then the oriented reach boxes (level_set_shape.h) of the pair; per
 // direction, node clusters whose bounding sphere misses the slave's reach box or bounding
 // sphere, then per node the reach box and bounding sphere before the level-set lookup.
+// With `cache` (kept by the caller per pair, poses in one consistent frame) the node lists of the
+// last full search are reused while they are valid (LevelSetNodeCache); the full search inflates
+// its tests by `options.node_cache_margin_fraction` times the smaller bounding radius.
 int DetectLevelSetContact(const LevelSetShape& first, const Pose& pose_first,
                           const LevelSetShape& second, const Pose& pose_second,
                           const LevelSetContactOptions& options,
-                          std::vector<LevelSetContactPoint>* points);
+                          std::vector<LevelSetContactPoint>* points,
+                          LevelSetNodeCache* cache = nullptr);
 
 // Key helpers.
 inline uint64_t LevelSetContactKey(int direction, int node) {

@@ -1,9 +1,11 @@
 #include "granular/contact/level_set_contact.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <set>
+#include <utility>
 #include <vector>
 
 #include "granular/common/constants.h"
@@ -254,17 +256,19 @@ void ExpectSameAsPlainLoop(const LevelSetShape& shape, double spread, uint32_t s
   EXPECT_GT(touching, 30);  // the poses exercise contacts, not only rejections
 }
 
-TEST(LevelSetContactTest, EarlyRejectionKeepsEveryPenetratingNodeOfSuperellipsoids) {
+// The YADE benchmark's superellipsoid (elongated, 102 nodes) and an octahedral frame (bars,
+// non-convex, 600 nodes).
+LevelSetShape ElongatedSuperellipsoid() {
   LevelSetShapeOptions options;
   options.grid_spacing = 0.05e-3;
   options.num_surface_nodes = 102;
   auto shape = BuildLevelSetShape(
       *Superellipsoid(Eigen::Vector3d(0.70e-3, 0.55e-3, 0.45e-3), 0.5, 0.5), options);
-  ASSERT_TRUE(shape.ok()) << shape.status();
-  ExpectSameAsPlainLoop(*shape, 2.2e-3, 1);
+  EXPECT_TRUE(shape.ok()) << shape.status();
+  return *std::move(shape);
 }
 
-TEST(LevelSetContactTest, EarlyRejectionKeepsEveryPenetratingNodeOfFrames) {
+LevelSetShape OctahedralBarFrame() {
   LevelSetShapeOptions options;
   options.grid_spacing = 0.5e-3;
   options.num_surface_nodes = 600;
@@ -275,8 +279,98 @@ TEST(LevelSetContactTest, EarlyRejectionKeepsEveryPenetratingNodeOfFrames) {
     for (int j = i + 1; j < 6; ++j)
       if ((v[i] + v[j]).norm() > 1e-9) bars.push_back({v[i], v[j], 0.6e-3});
   auto shape = BuildLevelSetShape(*BarUnion("frame", bars), options);
-  ASSERT_TRUE(shape.ok()) << shape.status();
-  ExpectSameAsPlainLoop(*shape, 14e-3, 2);
+  EXPECT_TRUE(shape.ok()) << shape.status();
+  return *std::move(shape);
+}
+
+TEST(LevelSetContactTest, EarlyRejectionKeepsEveryPenetratingNodeOfSuperellipsoids) {
+  ExpectSameAsPlainLoop(ElongatedSuperellipsoid(), 2.2e-3, 1);
+}
+
+TEST(LevelSetContactTest, EarlyRejectionKeepsEveryPenetratingNodeOfFrames) {
+  ExpectSameAsPlainLoop(OctahedralBarFrame(), 14e-3, 2);
+}
+
+// The per-pair node lists (LevelSetNodeCache) must change nothing but the cost: along random
+// walks of two bodies near contact (small steps, turns, and now and then a jump), every step's
+// points equal the full search's bit for bit, for every rule, while most steps reuse the lists.
+void ExpectCacheChangesNothing(const LevelSetShape& shape, double spread, double step,
+                               uint32_t seed) {
+  std::srand(seed);
+  auto uniform = [] { return static_cast<double>(std::rand()) / RAND_MAX - 0.5; };
+  auto random_vector = [&] { return Eigen::Vector3d(uniform(), uniform(), uniform()); };
+  for (const LevelSetContactRule rule :
+       {LevelSetContactRule::kMaxPenetration, LevelSetContactRule::kSumOverNodes,
+        LevelSetContactRule::kAreaWeighted}) {
+    LevelSetContactOptions options;
+    options.rule = rule;
+    LevelSetContactOptions plain = options;
+    plain.node_cache_margin_fraction = 0.0;
+    int64_t steps = 0, touching = 0, builds = 0;
+    for (int walk = 0; walk < 20; ++walk) {
+      LevelSetNodeCache cache;
+      Pose a, b;
+      a.orientation_WB = Eigen::Quaterniond::UnitRandom();
+      b.orientation_WB = Eigen::Quaterniond::UnitRandom();
+      b.position_W = spread * random_vector();
+      for (int k = 0; k < 200; ++k, ++steps) {
+        const bool jump = std::rand() % 50 == 0;
+        const double size = jump ? 20.0 * step : step;
+        b.position_W += size * random_vector();
+        a.position_W += 0.5 * size * random_vector();
+        const Eigen::Vector3d turn = (size / shape.bounding_radius) * random_vector();
+        b.orientation_WB =
+            (Eigen::Quaterniond(Eigen::AngleAxisd(turn.norm(), turn.normalized())) *
+             b.orientation_WB).normalized();
+        std::vector<LevelSetContactPoint> cached, full;
+        DetectLevelSetContact(shape, a, shape, b, options, &cached, &cache);
+        DetectLevelSetContact(shape, a, shape, b, plain, &full);
+        ASSERT_EQ(cached.size(), full.size()) << "walk " << walk << " step " << k;
+        for (size_t p = 0; p < cached.size(); ++p) {
+          ASSERT_EQ(cached[p].key, full[p].key);
+          ASSERT_EQ(cached[p].overlap, full[p].overlap);
+          ASSERT_EQ(cached[p].point_W, full[p].point_W);
+          ASSERT_EQ(cached[p].normal_W, full[p].normal_W);
+          ASSERT_EQ(cached[p].area, full[p].area);
+        }
+        touching += !full.empty();
+      }
+      builds += cache.builds;
+    }
+    EXPECT_GT(touching, steps / 5) << "the walks must spend time in contact";
+    // Reuse: far fewer full searches than steps (each walk needs at least one).
+    EXPECT_LT(builds, steps / 3);
+  }
+}
+
+TEST(LevelSetContactTest, NodeCacheChangesNothingForSuperellipsoids) {
+  ExpectCacheChangesNothing(ElongatedSuperellipsoid(), 1.6e-3, 2e-6, 3);
+}
+
+TEST(LevelSetContactTest, NodeCacheChangesNothingForFrames) {
+  ExpectCacheChangesNothing(OctahedralBarFrame(), 10e-3, 20e-6, 4);
+}
+
+// A margin can only be trusted with a true Lipschitz bound of the interpolated φ.
+TEST(LevelSetContactTest, LipschitzBoundHoldsForRandomPointPairs) {
+  const LevelSetShape shape = ElongatedSuperellipsoid();
+  const LevelSet& ls = shape.level_set;
+  const double bound = ls.lipschitz_bound();
+  // A sampled distance function: edge slopes <= 1, so about sqrt(3) + 1.
+  EXPECT_GT(bound, 1.0);
+  EXPECT_LT(bound, std::sqrt(3.0) + 1.0 + 0.05);
+  std::srand(5);
+  auto uniform = [] { return static_cast<double>(std::rand()) / RAND_MAX - 0.5; };
+  double worst = 0.0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const Eigen::Vector3d p = 2.4e-3 * Eigen::Vector3d(uniform(), uniform(), uniform());
+    const Eigen::Vector3d q =
+        p + (trial % 2 ? 0.2e-3 : 0.02e-3) * Eigen::Vector3d(uniform(), uniform(), uniform());
+    if ((p - q).norm() == 0.0) continue;
+    worst = std::max(worst, std::abs(ls.Value(p) - ls.Value(q)) / (p - q).norm());
+  }
+  EXPECT_LE(worst, bound);
+  EXPECT_GT(worst, 0.5);  // the pairs do probe the slope
 }
 
 }  // namespace

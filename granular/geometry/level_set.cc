@@ -194,6 +194,25 @@ Eigen::Vector3d LevelSet::Gradient(const Eigen::Vector3d& p_B) const {
   return gradient;
 }
 
+double LevelSet::ComputeLipschitzBound() const {
+  double max_slope = 0.0;
+  for (int k = 0; k < counts_.z(); ++k) {
+    for (int j = 0; j < counts_.y(); ++j) {
+      for (int i = 0; i < counts_.x(); ++i) {
+        const double value = NodeValue(i, j, k);
+        auto edge = [&](double neighbour) {
+          max_slope = std::max(max_slope, std::abs(neighbour - value));
+        };
+        if (i + 1 < counts_.x()) edge(NodeValue(i + 1, j, k));
+        if (j + 1 < counts_.y()) edge(NodeValue(i, j + 1, k));
+        if (k + 1 < counts_.z()) edge(NodeValue(i, j, k + 1));
+      }
+    }
+  }
+  // The relative 1e-12 covers the rounding of the interpolation weights.
+  return (std::sqrt(static_cast<double>(dimension_)) * max_slope / spacing_ + 1.0) * (1.0 + 1e-12);
+}
+
 Eigen::Vector3d LevelSet::NodeGradient(int i, int j, int k) const {
   Eigen::Vector3d gradient = Eigen::Vector3d::Zero();
   const int index[3] = {i, j, k};

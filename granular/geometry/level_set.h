@@ -72,6 +72,13 @@ class LevelSet {
   // surface-delta quadratures in mass_properties and surface_nodes.
   Eigen::Vector3d NodeGradient(int i, int j, int k) const;
 
+  // L with |φ(p) − φ(q)| <= L |p − q| for every p, q (inside the grid, outside it, and across its
+  // boundary), so a point that moves by at most δ changes φ by at most L δ. Each interpolated
+  // gradient component is a convex combination of edge slopes |Δφ|/h, hence |∇φ| <= √dim s_max
+  // inside; outside, φ(c) + |p − c| adds at most 1. About √3 + 1 for a sampled distance
+  // function. Contact detection uses it to know which nodes cannot reach φ < 0 soon.
+  double lipschitz_bound() const { return lipschitz_bound_; }
+
  private:
   LevelSet(int dimension, const Eigen::Vector3d& origin, double spacing,
            const Eigen::Vector3i& counts, std::vector<double> values)
@@ -82,7 +89,10 @@ class LevelSet {
         values_(std::move(values)),
         upper_(origin_ + spacing_ * (counts_ - Eigen::Vector3i::Ones()).cast<double>()) {
     if (dimension_ == 2) upper_.z() = origin_.z();
+    lipschitz_bound_ = ComputeLipschitzBound();
   }
+
+  double ComputeLipschitzBound() const;
 
   // Interpolation inside the box (p already clamped); with `only_if_negative` the gradient is
   // written only when the value is < 0.
@@ -95,6 +105,7 @@ class LevelSet {
   Eigen::Vector3i counts_ = Eigen::Vector3i::Zero();
   std::vector<double> values_;
   Eigen::Vector3d upper_ = Eigen::Vector3d::Zero();  // upper_corner(), cached
+  double lipschitz_bound_ = 0.0;
 };
 
 // A grid that covers [box_min, box_max] with `padding_cells` extra cells on every side, aligned so

@@ -40,6 +40,12 @@ Eigen::Vector3d AngularMomentumFromVelocity(const Eigen::Quaterniond& orientatio
 double RotationalKineticEnergy(const RotationalState& state,
                                const Eigen::Vector3d& principal_moments);
 
+// sin x and cos x, each within an ulp of libm's. A time step turns a body by a tiny angle,
+// where the Taylor series to x⁹ / x⁸ is exact to rounding (the first omitted terms, x¹¹/11! and
+// x¹⁰/10!, are below 3e-27 for |x| < 1e-2, far under half an ulp of either result) and several
+// times cheaper than libm; larger angles go to libm.
+void SinCos(double x, double* sine, double* cosine);
+
 // Torque-free NO_SQUISH step of length dt [s] (see the header comment). Renormalises q.
 void FreeRotorStep(const Eigen::Vector3d& principal_moments, double dt, RotationalState* state);
 

@@ -142,5 +142,20 @@ TEST(RigidBodyTest, PlanarUndampedRotationIsLeapfrog) {
   EXPECT_NEAR(state.angle, torque / inertia * dt * dt * steps * (steps + 1) / 2.0, 1e-12);
 }
 
+TEST(RigidBodyTest, SinCosMatchesLibmToAnUlp) {
+  for (double x = -0.03; x <= 0.03; x += 1.37e-5) {
+    for (const double scale : {1.0, 1e-3, 1e-7}) {
+      double s, c;
+      SinCos(x * scale, &s, &c);
+      EXPECT_LE(std::abs(s - std::sin(x * scale)), std::abs(std::sin(x * scale)) * 2.3e-16) << x;
+      EXPECT_LE(std::abs(c - std::cos(x * scale)), 2.3e-16) << x;
+    }
+  }
+  double s, c;
+  SinCos(0.0, &s, &c);
+  EXPECT_EQ(s, 0.0);
+  EXPECT_EQ(c, 1.0);
+}
+
 }  // namespace
 }  // namespace granular

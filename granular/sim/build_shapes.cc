@@ -109,6 +109,12 @@ LevelSetContactSettings LevelSetContactFromStudy(const proto::Study& study) {
       settings.options.rule = LevelSetContactRule::kMaxPenetration;
   }
   settings.options.both_directions = !study.level_set_contact().one_direction();
+  if (study.level_set_contact().disable_node_cache()) {
+    settings.options.node_cache_margin_fraction = 0.0;
+  } else if (study.level_set_contact().node_cache_margin_fraction() > 0.0) {
+    settings.options.node_cache_margin_fraction =
+        study.level_set_contact().node_cache_margin_fraction();
+  }
   settings.reference_area = study.level_set_contact().reference_area_m2();
   return settings;
 }

@@ -340,6 +340,10 @@ void DemSystem::Rebuild(const HistoryMap* saved_histories, const RecordMap* save
   if (has_level_set_) {
     level_set_pair_records_.clear();
     level_set_pair_records_.resize(pair_count);
+    level_set_node_caches_.clear();
+    level_set_node_caches_.resize(pair_count);
+    level_set_wall_node_caches_.clear();
+    level_set_wall_node_caches_.resize(static_cast<size_t>(particles_.size()) * walls_.size());
   }
   const int32_t n = particles_.size();
   const int32_t block_size = force_block_size();
@@ -395,13 +399,15 @@ void DemSystem::MarkWallsOutOfReach() {
     const Wall& wall = walls_[w].geometry;
     if (wall.has_rotation() || wall.has_translation()) continue;
     for (int32_t i = 0; i < n; ++i) {
-      if (!particles_.is_free(i) || (has_level_set_ && particles_.is_level_set(i))) continue;
+      if (!particles_.is_free(i)) continue;
       const size_t slot = static_cast<size_t>(i) * wall_count + w;
+      // An LS body's radius is its bounding radius, which holds every node in any orientation.
       if (wall.Proximity(particles_.position[i]).distance - particles_.radius[i] > reach) {
         wall_out_of_reach_[slot] = 1;
         // What the force pass would record for a pair that does not touch.
         wall_history_[slot] = ContactHistory{};
         wall_force_[slot].setZero();
+        if (has_level_set_ && particles_.is_level_set(i)) level_set_wall_records_[slot].clear();
       }
     }
   }
@@ -563,13 +569,15 @@ void DemSystem::ComputeForcesImpl(double closing_half_kick) {
     force += p.force[i];
     torque += p.torque[i];
     const bool level_set_body = kLevelSet && p.is_level_set(i);
+    const ContactBody body =
+        level_set_body ? BodyView(i, Eigen::Vector3d::Zero()) : ContactBody{};
     for (int w = 0; w < wall_count; ++w) {
-      if (level_set_body) {
-        LevelSetWall(i, w, dt, &force, &torque);
-        continue;
-      }
       const size_t slot = static_cast<size_t>(i) * wall_count + w;
       if (wall_out_of_reach_[slot]) continue;
+      if (level_set_body) {
+        LevelSetWall(i, body, w, dt, &force, &torque);
+        continue;
+      }
       const WallEntry& wall = walls_[w];
       const WallProximity proximity =
           wall.active ? wall.geometry.Proximity(p.position[i]) : WallProximity{1e300, {}, {}};
@@ -643,12 +651,30 @@ ContactBody DemSystem::BodyView(int32_t i, const Eigen::Vector3d& shift) const {
 double DemSystem::LevelSetPair(int32_t i, int32_t j, int64_t pair, int32_t block_end,
                                double dt) {
   Particles& p = particles_;
+  if (p.is_level_set(i) && p.is_level_set(j)) {
+    // A resting pile lists many pairs whose node lists already rule contact out.
+    Pose pose_i, pose_j;
+    pose_i.position_W = p.position[i];
+    pose_i.orientation_WB = p.orientation[i];
+    pose_j.position_W = p.position[j] + list_.shift(pair);
+    pose_j.orientation_WB = p.orientation[j];
+    if (NodeCacheRulesOutContact(level_set_node_caches_[pair], (*shapes_)[p.shape[i]], pose_i,
+                                 (*shapes_)[p.shape[j]], pose_j,
+                                 settings_.level_set_contact.options)) {
+      level_set_pair_records_[pair].clear();
+      if (pair_touching_[pair]) {
+        pair_history_[pair] = ContactHistory{};
+        pair_touching_[pair] = 0;
+      }
+      return 0.0;
+    }
+  }
   thread_local std::vector<LevelSetContactPoint> scratch;
   const double effective_mass = 1.0 / (p.inverse_mass[i] + p.inverse_mass[j]);
   const LevelSetContactResult result = LevelSetPairContact(
       BodyView(i, Eigen::Vector3d::Zero()), BodyView(j, list_.shift(pair)),
       pairs_.Get(p.material[i], p.material[j]), effective_mass, dt, settings_.level_set_contact,
-      &level_set_pair_records_[pair], &scratch);
+      &level_set_pair_records_[pair], &scratch, &level_set_node_caches_[pair]);
   if (!result.touching) {
     if (pair_touching_[pair]) {
       pair_history_[pair] = ContactHistory{};
@@ -669,8 +695,8 @@ double DemSystem::LevelSetPair(int32_t i, int32_t j, int64_t pair, int32_t block
   return result.max_overlap / std::min(p.radius[i], p.radius[j]);
 }
 
-void DemSystem::LevelSetWall(int32_t i, int w, double dt, Eigen::Vector3d* force,
-                             Eigen::Vector3d* torque) {
+void DemSystem::LevelSetWall(int32_t i, const ContactBody& body, int w, double dt,
+                             Eigen::Vector3d* force, Eigen::Vector3d* torque) {
   const Particles& p = particles_;
   const size_t slot = static_cast<size_t>(i) * walls_.size() + w;
   const WallEntry& wall = walls_[w];
@@ -682,9 +708,9 @@ void DemSystem::LevelSetWall(int32_t i, int w, double dt, Eigen::Vector3d* force
     return;
   }
   const LevelSetContactResult result = LevelSetWallContact(
-      BodyView(i, Eigen::Vector3d::Zero()), wall.geometry, time_,
+      body, wall.geometry, time_,
       pairs_.Get(p.material[i], wall.material), p.mass[i], dt, settings_.level_set_contact,
-      &records);
+      &records, &level_set_wall_node_caches_[slot]);
   wall_force_[slot] = result.force;
   *force += result.force;
   *torque += result.torque_first;

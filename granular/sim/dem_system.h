@@ -119,8 +119,9 @@ class DemSystem {
   // a constant, so the floating-point association order never depends on the thread count.
   static constexpr int32_t kForceBlockSize = 2048;
   // Systems with LS bodies use smaller blocks: a body pair costs ~100 sphere pairs (node loops),
-  // so 100 bodies in one 2048-row block left every thread but one idle. Also a constant, fixed
-  // by the system's kind, never by the thread count.
+  // so 100 bodies in one 2048-row block left every thread but one idle. Blocks of 4-50 rows
+  // measured alike on 2 threads (100 bodies); 16 was best by a little. Also a constant, fixed by
+  // the system's kind, never by the thread count.
   static constexpr int32_t kLevelSetForceBlockSize = 16;
   int32_t force_block_size() const {
     return has_level_set_ ? kLevelSetForceBlockSize : kForceBlockSize;
@@ -224,8 +225,10 @@ class DemSystem {
   // Contact of pair `pair` (first i, second j) when one of them is an LS body; scatters like the
   // sphere kernel. Returns the overlap / smaller radius for the guard.
   double LevelSetPair(int32_t i, int32_t j, int64_t pair, int32_t block_end, double dt);
-  // Wall `w` against LS body i: adds to `force` and `torque`.
-  void LevelSetWall(int32_t i, int w, double dt, Eigen::Vector3d* force, Eigen::Vector3d* torque);
+  // Wall `w` against LS body i (`body` = BodyView(i), built once for all walls): adds to `force`
+  // and `torque`.
+  void LevelSetWall(int32_t i, const ContactBody& body, int w, double dt, Eigen::Vector3d* force,
+                    Eigen::Vector3d* torque);
   ContactBody BodyView(int32_t i, const Eigen::Vector3d& shift) const;
   // Opening half kick (or damped update) and rotation of free LS body i (not the drift).
   void AdvanceLevelSetBody(int32_t i, bool damped, double keep, double gain);
@@ -243,6 +246,10 @@ class DemSystem {
   // Contact points of LS pairs (indexed by pair; empty vectors for sphere pairs) and of LS
   // bodies' wall contacts (index i * walls + w); both empty when there are no LS bodies.
   std::vector<std::vector<LevelSetContactRecord>> level_set_pair_records_;
+  // Per pair: which surface nodes the last full LS-LS search found near the other body (cost
+  // only; dropped at every neighbour-list rebuild and never checkpointed).
+  std::vector<LevelSetNodeCache> level_set_node_caches_;
+  std::vector<LevelSetNodeCache> level_set_wall_node_caches_;  // per (particle, wall), likewise
   std::vector<std::vector<LevelSetContactRecord>> level_set_wall_records_;
 
   // Per-pair slots (see the determinism note above).
@@ -258,9 +265,9 @@ class DemSystem {
   std::vector<ContactHistory> wall_history_;
   std::vector<Eigen::Vector3d> wall_force_;
   // Per (particle, wall) slot, set at each neighbour-list build: 1 when the wall cannot move
-  // and the sphere's surface is more than skin/2 from it. The wall distance changes by at most
-  // the centre's displacement, which stays below skin/2 until the next build, so such a pair
-  // cannot touch before then and the force pass skips it.
+  // and the sphere's surface (an LS body's bounding sphere) is more than skin/2 from it. The
+  // wall distance changes by at most the centre's displacement, which stays below skin/2 until
+  // the next build, so such a pair cannot touch before then and the force pass skips it.
   std::vector<uint8_t> wall_out_of_reach_;
 
   double time_ = 0.0;

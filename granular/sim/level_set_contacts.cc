@@ -72,7 +72,8 @@ LevelSetContactResult LevelSetPairContact(const ContactBody& first, const Contac
                                           const PairParameters& params, double effective_mass,
                                           double dt, const LevelSetContactSettings& settings,
                                           std::vector<LevelSetContactRecord>* records,
-                                          std::vector<LevelSetContactPoint>* scratch) {
+                                          std::vector<LevelSetContactPoint>* scratch,
+                                          LevelSetNodeCache* node_cache) {
   GRANULAR_CHECK(first.shape != nullptr || second.shape != nullptr,
                  "LevelSetPairContact: a sphere-sphere pair belongs to the DEM kernel");
   LevelSetContactResult result;
@@ -81,7 +82,7 @@ LevelSetContactResult LevelSetPairContact(const ContactBody& first, const Contac
   bool single_point = rule == LevelSetContactRule::kMaxPenetration;
   if (first.shape != nullptr && second.shape != nullptr) {
     DetectLevelSetContact(*first.shape, first.pose, *second.shape, second.pose, settings.options,
-                          scratch);
+                          scratch, node_cache);
   } else {
     // LS body against a sphere: the level set at the sphere's centre.
     single_point = true;
@@ -157,7 +158,8 @@ LevelSetContactResult LevelSetPairContact(const ContactBody& first, const Contac
 LevelSetContactResult LevelSetWallContact(const ContactBody& body, const Wall& wall, double time,
                                           const PairParameters& params, double mass, double dt,
                                           const LevelSetContactSettings& settings,
-                                          std::vector<LevelSetContactRecord>* records) {
+                                          std::vector<LevelSetContactRecord>* records,
+                                          LevelSetNodeCache* node_cache) {
   GRANULAR_CHECK(body.shape != nullptr, "LevelSetWallContact: needs a level-set body");
   LevelSetContactResult result;
   const Eigen::Vector3d& centre = body.pose.position_W;
@@ -167,6 +169,29 @@ LevelSetContactResult LevelSetWallContact(const ContactBody& body, const Wall& w
   if (!(centre_distance > 0.0) || centre_distance >= body.shape->bounding_radius) {
     records->clear();
     return result;
+  }
+  const bool plane = wall.shape() == WallShape::kPlane;
+  // A static plane may keep the near nodes in `node_cache`: a node's plane distance changes by
+  // at most |Δc| + ‖ΔR‖ r (r the bounding radius) as the body moves, so only the nodes whose
+  // distance at the build that travel reaches are screened.
+  const bool cached = plane && node_cache != nullptr && !wall.has_rotation() &&
+                      !wall.has_translation() &&
+                      settings.options.node_cache_margin_fraction > 0.0;
+  double travel = 0.0;
+  bool rebuild = false;
+  if (cached) {
+    const LevelSetNodeCache& cache = *node_cache;
+    if (cache.valid) {
+      travel = ((centre - cache.pose_first.position_W).norm() +
+                RotationChangeBound(cache.pose_first.orientation_WB, body.pose.orientation_WB) *
+                    body.shape->bounding_radius) *
+               (1.0 + 1e-9);
+    }
+    rebuild = !cache.valid || !(travel < cache.margin);
+    if (!rebuild && (cache.nodes[0].empty() || cache.nodes[0].front().clearance > travel)) {
+      records->clear();
+      return result;
+    }
   }
   const Eigen::Matrix3d rotation = body.pose.orientation_WB.toRotationMatrix();
   const SurfaceNodes& nodes = body.shape->surface_nodes;
@@ -179,7 +204,6 @@ LevelSetContactResult LevelSetWallContact(const ContactBody& body, const Wall& w
   // box's lowest corner is in front. Surviving nodes are screened with that formula and the
   // wall's own Proximity() is evaluated only where it may be negative (the screen's margin
   // covers its rounding), so the contacts are those of the plain node loop.
-  const bool plane = wall.shape() == WallShape::kPlane;
   Eigen::Vector3d normal_B = Eigen::Vector3d::Zero();
   double screen_margin = 0.0;
   if (plane) {
@@ -202,18 +226,63 @@ LevelSetContactResult LevelSetWallContact(const ContactBody& body, const Wall& w
   auto may_touch = [&](size_t z) {
     return !plane || centre_distance + normal_B.dot(nodes.positions[z]) <= screen_margin;
   };
+  // The nodes that may touch, ascending.
+  thread_local std::vector<int32_t> screened;
+  screened.clear();
+  if (cached) {
+    LevelSetNodeCache& cache = *node_cache;
+    if (rebuild) {
+      cache.valid = true;
+      cache.pose_first = body.pose;
+      cache.margin = settings.options.node_cache_margin_fraction * body.shape->bounding_radius;
+      ++cache.builds;
+      travel = 0.0;
+      cache.nodes[0].clear();
+      for (size_t z = 0; z < nodes.size(); ++z) {
+        const double clearance =
+            centre_distance + normal_B.dot(nodes.positions[z]) - screen_margin;
+        if (clearance <= cache.margin) {
+          cache.nodes[0].push_back({clearance, -clearance, static_cast<int32_t>(z)});
+        }
+      }
+      std::sort(cache.nodes[0].begin(), cache.nodes[0].end(),
+                [](const NodeClearance& a, const NodeClearance& b) {
+                  return a.clearance < b.clearance ||
+                         (a.clearance == b.clearance && a.node < b.node);
+                });
+    }
+    // The list runs deepest first. With kMaxPenetration a node whose overlap cannot exceed the
+    // deepest one found (its overlap at the build plus the travel: a plane distance is
+    // 1-Lipschitz) is not looked at; what could tie is.
+    const bool deepest_only = rule == LevelSetContactRule::kMaxPenetration;
+    double deepest_found = 0.0;
+    for (const NodeClearance& entry : cache.nodes[0]) {
+      if (entry.clearance > travel) break;
+      if (!may_touch(entry.node)) continue;
+      if (deepest_only) {
+        if (entry.depth + travel < deepest_found) continue;
+        const Eigen::Vector3d node_W = centre + rotation * nodes.positions[entry.node];
+        deepest_found = std::max(deepest_found, -wall.Proximity(node_W).distance);
+      }
+      screened.push_back(entry.node);
+    }
+    std::sort(screened.begin(), screened.end());
+  } else {
+    for (size_t z = 0; z < nodes.size(); ++z) {
+      if (may_touch(z)) screened.push_back(static_cast<int32_t>(z));
+    }
+  }
   if (rule == LevelSetContactRule::kMaxPenetration) {
     int deepest = -1;
     double deepest_overlap = 0.0;
     WallProximity deepest_proximity{};
-    for (size_t z = 0; z < nodes.size(); ++z) {
-      if (!may_touch(z)) continue;
+    for (const int32_t z : screened) {
       const Eigen::Vector3d node_W = centre + rotation * nodes.positions[z];
       const WallProximity proximity = wall.Proximity(node_W);
       if (-proximity.distance > deepest_overlap) {
         deepest_overlap = -proximity.distance;
         deepest_proximity = proximity;
-        deepest = static_cast<int>(z);
+        deepest = z;
       }
     }
     if (deepest < 0) {
@@ -229,8 +298,7 @@ LevelSetContactResult LevelSetWallContact(const ContactBody& body, const Wall& w
     std::vector<LevelSetContactRecord>& fresh = FreshRecords();
     size_t cursor = 0;
     const bool weighted = rule == LevelSetContactRule::kAreaWeighted;
-    for (size_t z = 0; z < nodes.size(); ++z) {
-      if (!may_touch(z)) continue;
+    for (const int32_t z : screened) {
       const Eigen::Vector3d node_W = centre + rotation * nodes.positions[z];
       const WallProximity proximity = wall.Proximity(node_W);
       if (!(proximity.distance < 0.0)) continue;

@@ -72,19 +72,25 @@ struct LevelSetContactResult {
 // A pair in which at least one body is an LS body. `records` holds the previous step's points
 // (sorted by key) on entry and this step's on return; empty when not touching. `scratch` is a
 // caller-owned buffer (one per thread). `effective_mass` m* [kg] for the restitution damping.
+// `node_cache` (optional, per pair, LS-LS only) lets detection reuse its node lists; it changes
+// the cost, never the result.
 LevelSetContactResult LevelSetPairContact(const ContactBody& first, const ContactBody& second,
                                           const PairParameters& params, double effective_mass,
                                           double dt, const LevelSetContactSettings& settings,
                                           std::vector<LevelSetContactRecord>* records,
-                                          std::vector<LevelSetContactPoint>* scratch);
+                                          std::vector<LevelSetContactPoint>* scratch,
+                                          LevelSetNodeCache* node_cache = nullptr);
 
 // An LS body against a wall: its surface nodes in the wall's proximity (the deepest with
 // kMaxPenetration, all penetrating nodes otherwise). No contact while the body's centre is behind
 // the wall (as for spheres; the domain guard reports such particles). `mass` [kg] of the body.
+// `node_cache` (optional, per body and wall) keeps a static plane's near nodes between steps
+// (LevelSetNodeCache, only `pose_first` and `nodes[0]` used); cost only, never the result.
 LevelSetContactResult LevelSetWallContact(const ContactBody& body, const Wall& wall, double time,
                                           const PairParameters& params, double mass, double dt,
                                           const LevelSetContactSettings& settings,
-                                          std::vector<LevelSetContactRecord>* records);
+                                          std::vector<LevelSetContactRecord>* records,
+                                          LevelSetNodeCache* node_cache = nullptr);
 
 // Re-expresses a pair's records for the opposite (first, second) order: normals, forces and
 // springs change sign; keys swap their direction bit and are re-sorted.

@@ -187,6 +187,10 @@ absl::Status ValidateShapes(const proto::Study& study) {
                           "level_set_contact.reference_area_m2", "> 0 for AREA_WEIGHTED",
                           contact.reference_area_m2(), "m^2"));
   }
+  RETURN_IF_ERROR(Range(contact.node_cache_margin_fraction() >= 0.0 &&
+                            contact.node_cache_margin_fraction() <= 1.0,
+                        "level_set_contact.node_cache_margin_fraction", "[0, 1] (0: default 0.05)",
+                        contact.node_cache_margin_fraction()));
   return absl::OkStatus();
 }
 

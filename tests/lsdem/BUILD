@@ -44,3 +44,16 @@ cc_library(
     "frame_interlock_test",
     "ring_interlock_test",
 ]]
+
+cc_test(
+    name = "node_cache_test",
+    size = "small",
+    srcs = ["node_cache_test.cc"],
+    data = ["//tests:configs/lsdem_node_cache_pile.pbtxt"],
+    deps = [
+        "//granular/sim:build_system",
+        "//granular/sim:study_config",
+        "//tests/dem:dem_test_util",
+        "@system_libs//:gtest_main",
+    ],
+)

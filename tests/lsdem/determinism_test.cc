@@ -2,8 +2,9 @@
 // and bit-identical checkpoint restart must survive the LS contact paths (LS-LS, LS-disk and
 // LS-wall records with per-node histories). 2D, so the run is cheap: a 48 x 48 lattice of disks
 // and LS grains (a superellipse and a polygon; one in three bodies is a disk) with random
-// velocities in a closed box under gravity: 2304 bodies span two force blocks, so pairs that
-// cross a block boundary (ComputeForces phase 1) include LS pairs. Exact comparison (memcmp):
+// velocities in a closed box under gravity: 2304 bodies span many force blocks, so pairs that
+// cross a block boundary (ComputeForces phase 1) include LS pairs. Turning off the node lists of
+// LS detection (LevelSetNodeCache) must not change a bit either. Exact comparison (memcmp):
 // there is no tolerance to justify.
 #include <omp.h>
 
@@ -35,7 +36,7 @@ struct Setup {
   ShapeTable table;
 };
 
-Setup MakeSetup(LevelSetContactRule rule, int threads) {
+Setup MakeSetup(LevelSetContactRule rule, int threads, bool node_cache) {
   Setup setup;
   setup.table = lsdem_test::MakeTable(
       {lsdem_test::MakeShape(Superellipse(Eigen::Vector2d(1.0e-3, 0.7e-3), 4.0), 0.1e-3, 24),
@@ -79,6 +80,7 @@ Setup MakeSetup(LevelSetContactRule rule, int threads) {
   setup.settings.neighbor_skin = 0.2 * kRadius;
   setup.settings.threads = threads;
   setup.settings.level_set_contact.options.rule = rule;
+  if (!node_cache) setup.settings.level_set_contact.options.node_cache_margin_fraction = 0.0;
   for (int axis = 0; axis < 2; ++axis) {
     for (double sign : {-1.0, 1.0}) {
       const Eigen::Vector3d normal = -sign * Eigen::Vector3d::Unit(axis);
@@ -107,9 +109,10 @@ Result Finish(DemSystem& system) {
 }
 
 // `checkpoint_step` > 0: save there (through the checkpoint byte format), restore into a fresh
-// system and continue.
-Result RunPile(LevelSetContactRule rule, int threads, int checkpoint_step = 0) {
-  Setup setup = MakeSetup(rule, threads);
+// system and continue. `node_cache`: LS detection may reuse its node lists (cost only).
+Result RunPile(LevelSetContactRule rule, int threads, int checkpoint_step = 0,
+               bool node_cache = true) {
+  Setup setup = MakeSetup(rule, threads, node_cache);
   auto system = std::make_unique<DemSystem>(setup.settings, setup.particles, setup.walls,
                                             setup.pairs, setup.table);
   EXPECT_EQ(omp_get_max_threads(), threads);
@@ -157,6 +160,8 @@ TEST(LevelSetDeterminismTest, ThreadCountAndRestartInvariant) {
     ExpectIdentical(one, two, "1 vs 2 threads");
     const Result restarted = RunPile(rule, 2, kSteps / 2);
     ExpectIdentical(one, restarted, "uninterrupted vs restarted");
+    const Result full_searches = RunPile(rule, 1, 0, /*node_cache=*/false);
+    ExpectIdentical(one, full_searches, "node lists on vs off");
   }
 }
 
