@@ -532,6 +532,15 @@ void DemSystem::ComputeForcesImpl(double closing_half_kick) {
             thread_worst_pair = pair;
           }
         }
+        // An LS body's walls join its row here rather than in phase 2: they cost as much as its
+        // pairs (node loops), and phase 1's blocks share such work out between the threads.
+        if (kLevelSet && p.is_level_set(i) && p.is_free(i)) {
+          const ContactBody body = BodyView(i, Eigen::Vector3d::Zero());
+          for (int w = 0; w < static_cast<int>(walls_.size()); ++w) {
+            if (wall_out_of_reach_[static_cast<size_t>(i) * walls_.size() + w]) continue;
+            LevelSetWall(i, body, w, dt, &p.force[i], &p.torque[i]);
+          }
+        }
       }
     }
 #pragma omp critical
@@ -547,7 +556,8 @@ void DemSystem::ComputeForcesImpl(double closing_half_kick) {
   }
 
   // Phase 2, per particle: gravity, then the crossing contributions in pair order, then the
-  // block's own sum, then walls. A fixed association order, whatever the threads.
+  // block's own sum (with an LS body's walls), then a sphere's walls. A fixed association
+  // order, whatever the threads.
   const int wall_count = static_cast<int>(walls_.size());
   const bool planar = settings_.dimension == 2;
   const double margin = OutsideDomainMargin();
@@ -569,15 +579,10 @@ void DemSystem::ComputeForcesImpl(double closing_half_kick) {
     force += p.force[i];
     torque += p.torque[i];
     const bool level_set_body = kLevelSet && p.is_level_set(i);
-    const ContactBody body =
-        level_set_body ? BodyView(i, Eigen::Vector3d::Zero()) : ContactBody{};
-    for (int w = 0; w < wall_count; ++w) {
+    // (An LS body's walls were added to its row in phase 1.)
+    for (int w = 0; w < (level_set_body ? 0 : wall_count); ++w) {
       const size_t slot = static_cast<size_t>(i) * wall_count + w;
       if (wall_out_of_reach_[slot]) continue;
-      if (level_set_body) {
-        LevelSetWall(i, body, w, dt, &force, &torque);
-        continue;
-      }
       const WallEntry& wall = walls_[w];
       const WallProximity proximity =
           wall.active ? wall.geometry.Proximity(p.position[i]) : WallProximity{1e300, {}, {}};
