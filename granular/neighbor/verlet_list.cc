@@ -84,93 +84,90 @@ std::vector<int32_t> VerletList::SpatialOrder(const std::vector<Eigen::Vector3d>
   return order;
 }
 
+namespace {
+
+// Particles sorted into a CellGrid (counting sort): the members of cell c are
+// members[start[c] .. start[c + 1]).
+struct CellIndex {
+  std::vector<int64_t> start;
+  std::vector<int32_t> members;
+};
+
+// Sorts the particles of `subset` into the grid's cells.
+CellIndex SortIntoCells(const CellGrid& grid, const PeriodicBox& box,
+                        const std::vector<Eigen::Vector3d>& positions,
+                        const std::vector<int32_t>& subset) {
+  CellIndex index;
+  std::vector<int64_t> cell_of(subset.size());
+  index.start.assign(grid.Total() + 1, 0);
+  for (size_t k = 0; k < subset.size(); ++k) {
+    cell_of[k] = grid.Index(grid.Coordinates(positions[subset[k]], box));
+    ++index.start[cell_of[k] + 1];
+  }
+  std::partial_sum(index.start.begin(), index.start.end(), index.start.begin());
+  index.members.resize(subset.size());
+  std::vector<int64_t> fill(index.start.begin(), index.start.end() - 1);
+  for (size_t k = 0; k < subset.size(); ++k) index.members[fill[cell_of[k]]++] = subset[k];
+  return index;
+}
+
+// Calls visit(j, shift_index) for every particle j of the cells within `half_width[axis]` cells
+// of cell `ci` (wrapped across periodic axes, with the image of j's cell; cells beyond a
+// non-periodic axis do not exist). shift_index encodes the image as in shifts_: the image of j
+// next to i sits at x_j + shift, so the separation is x_i - x_j - shift. Each cell is visited
+// once as long as 2 half_width + 1 <= count along periodic axes.
+template <typename Visit>
+void ForNeighbourCells(const CellGrid& grid, const CellIndex& cells, const std::array<int, 3>& ci,
+                       const std::array<int, 3>& half_width, Visit&& visit) {
+  for (int dz = -half_width[2]; dz <= half_width[2]; ++dz) {
+    for (int dy = -half_width[1]; dy <= half_width[1]; ++dy) {
+      for (int dx = -half_width[0]; dx <= half_width[0]; ++dx) {
+        std::array<int, 3> cj = {ci[0] + dx, ci[1] + dy, ci[2] + dz};
+        int image[3] = {0, 0, 0};  // how many box lengths the neighbour cell was wrapped
+        bool outside = false;
+        for (int axis = 0; axis < 3; ++axis) {
+          if (cj[axis] < 0 || cj[axis] >= grid.count[axis]) {
+            if (!grid.periodic[axis]) {
+              outside = true;
+              break;
+            }
+            image[axis] = cj[axis] < 0 ? -1 : 1;
+            cj[axis] -= image[axis] * grid.count[axis];
+          }
+        }
+        if (outside) continue;
+        const int64_t cell = grid.Index(cj);
+        const uint8_t shift_index =
+            static_cast<uint8_t>((image[0] + 1) + 3 * (image[1] + 1) + 9 * (image[2] + 1));
+        for (int64_t k = cells.start[cell]; k < cells.start[cell + 1]; ++k) {
+          visit(cells.members[k], shift_index);
+        }
+      }
+    }
+  }
+}
+
+// The shift index of the opposite image (the pair seen from its other member).
+inline uint8_t OppositeShift(uint8_t shift_index) { return static_cast<uint8_t>(26 - shift_index); }
+
+}  // namespace
+
 void VerletList::Build(const std::vector<Eigen::Vector3d>& positions,
                        const std::vector<double>& radii, const std::vector<uint8_t>& pairable,
                        const PeriodicBox& box, double skin) {
   const int32_t n = static_cast<int32_t>(positions.size());
   skin_ = skin;
-  double max_radius = 0.0;
-  for (double r : radii) max_radius = std::max(max_radius, r);
-  cell_size_ = 2.0 * max_radius + skin;
-  const CellGrid grid(box, cell_size_, n);
-  for (int axis = 0; axis < 3; ++axis) {
-    // With fewer than 3 cells a periodic pair could be found through two images.
-    GRANULAR_CHECK(!box.periodic[axis] || grid.count[axis] >= 3,
-                   "periodic box must be at least 3 interaction ranges long");
-  }
-
-  // Counting sort of particles into cells.
-  std::vector<int64_t> cell_of(n);
-  std::vector<int64_t> cell_start(grid.Total() + 1, 0);
-  for (int32_t i = 0; i < n; ++i) {
-    cell_of[i] = grid.Index(grid.Coordinates(positions[i], box));
-    ++cell_start[cell_of[i] + 1];
-  }
-  std::partial_sum(cell_start.begin(), cell_start.end(), cell_start.begin());
-  std::vector<int32_t> cell_members(n);
-  {
-    std::vector<int64_t> fill(cell_start.begin(), cell_start.end() - 1);
-    for (int32_t i = 0; i < n; ++i) cell_members[fill[cell_of[i]]++] = i;
-  }
-
   shifts_.assign(27, Eigen::Vector3d::Zero());
   const Eigen::Vector3d length = box.Length();
   for (int index = 0; index < 27; ++index) {
     const int offset[3] = {index % 3 - 1, (index / 3) % 3 - 1, index / 9 - 1};
     for (int axis = 0; axis < 3; ++axis) shifts_[index][axis] = offset[axis] * length[axis];
   }
-
   row_offsets_.assign(n + 1, 0);
   first_.clear();
   second_.clear();
   shift_index_.clear();
-  std::vector<std::pair<int32_t, uint8_t>> row;
-  for (int32_t i = 0; i < n; ++i) {
-    row.clear();
-    const std::array<int, 3> ci = grid.Coordinates(positions[i], box);
-    for (int dz = -1; dz <= 1; ++dz) {
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dx = -1; dx <= 1; ++dx) {
-          std::array<int, 3> cj = {ci[0] + dx, ci[1] + dy, ci[2] + dz};
-          int image[3] = {0, 0, 0};  // how many box lengths the neighbour cell was wrapped
-          bool outside = false;
-          for (int axis = 0; axis < 3; ++axis) {
-            if (cj[axis] < 0 || cj[axis] >= grid.count[axis]) {
-              if (!grid.periodic[axis]) {
-                outside = true;
-                break;
-              }
-              image[axis] = cj[axis] < 0 ? -1 : 1;
-              cj[axis] -= image[axis] * grid.count[axis];
-            }
-          }
-          if (outside) continue;
-          const int64_t cell = grid.Index(cj);
-          // The image of j next to i sits at x_j + image * L, so the separation is
-          // x_i - x_j - shift with shift = image * L.
-          const uint8_t shift_index =
-              static_cast<uint8_t>((image[0] + 1) + 3 * (image[1] + 1) + 9 * (image[2] + 1));
-          for (int64_t k = cell_start[cell]; k < cell_start[cell + 1]; ++k) {
-            const int32_t j = cell_members[k];
-            if (j <= i) continue;
-            if (!pairable[i] && !pairable[j]) continue;
-            const Eigen::Vector3d separation = positions[i] - positions[j] - shifts_[shift_index];
-            const double reach = radii[i] + radii[j] + skin;
-            if (separation.squaredNorm() < reach * reach) row.emplace_back(j, shift_index);
-          }
-        }
-      }
-    }
-    // Sorted rows make the pair order a function of the configuration alone.
-    std::sort(row.begin(), row.end());
-    for (const auto& [j, shift_index] : row) {
-      first_.push_back(i);
-      second_.push_back(j);
-      shift_index_.push_back(shift_index);
-    }
-    row_offsets_[i + 1] = static_cast<int64_t>(second_.size());
-  }
-
+  if (!BuildTwoLevel(positions, radii, pairable, box)) BuildOneGrid(positions, radii, pairable, box);
   transposed_offsets_.assign(n + 1, 0);
   for (int32_t j : second_) ++transposed_offsets_[j + 1];
   std::partial_sum(transposed_offsets_.begin(), transposed_offsets_.end(),
@@ -181,6 +178,123 @@ void VerletList::Build(const std::vector<Eigen::Vector3d>& positions,
     transposed_pairs_[fill[second_[pair]]++] = pair;
   }
   reference_positions_ = positions;
+}
+
+void VerletList::BuildOneGrid(const std::vector<Eigen::Vector3d>& positions,
+                              const std::vector<double>& radii,
+                              const std::vector<uint8_t>& pairable, const PeriodicBox& box) {
+  const int32_t n = static_cast<int32_t>(positions.size());
+  double max_radius = 0.0;
+  for (double r : radii) max_radius = std::max(max_radius, r);
+  cell_size_ = 2.0 * max_radius + skin_;
+  const CellGrid grid(box, cell_size_, n);
+  for (int axis = 0; axis < 3; ++axis) {
+    // With fewer than 3 cells a periodic pair could be found through two images.
+    GRANULAR_CHECK(!box.periodic[axis] || grid.count[axis] >= 3,
+                   "periodic box must be at least 3 interaction ranges long");
+  }
+  std::vector<int32_t> all(n);
+  std::iota(all.begin(), all.end(), 0);
+  const CellIndex cells = SortIntoCells(grid, box, positions, all);
+  std::vector<std::pair<int32_t, uint8_t>> row;
+  for (int32_t i = 0; i < n; ++i) {
+    row.clear();
+    ForNeighbourCells(grid, cells, grid.Coordinates(positions[i], box), {1, 1, 1},
+                      [&](int32_t j, uint8_t shift_index) {
+                        if (j <= i || (!pairable[i] && !pairable[j])) return;
+                        const Eigen::Vector3d separation =
+                            positions[i] - positions[j] - shifts_[shift_index];
+                        const double reach = radii[i] + radii[j] + skin_;
+                        if (separation.squaredNorm() < reach * reach) {
+                          row.emplace_back(j, shift_index);
+                        }
+                      });
+    AppendRow(i, &row);
+  }
+}
+
+bool VerletList::BuildTwoLevel(const std::vector<Eigen::Vector3d>& positions,
+                               const std::vector<double>& radii,
+                               const std::vector<uint8_t>& pairable, const PeriodicBox& box) {
+  const int32_t n = static_cast<int32_t>(positions.size());
+  if (n < 2) return false;
+  std::vector<double> sorted = radii;
+  std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
+  const double small_limit = kLargeRadiusRatio * sorted[n / 2];
+  std::vector<int32_t> small, large;
+  double small_max = 0.0, large_max = 0.0;
+  for (int32_t i = 0; i < n; ++i) {
+    if (radii[i] > small_limit) {
+      large.push_back(i);
+      large_max = std::max(large_max, radii[i]);
+    } else {
+      small.push_back(i);
+      small_max = std::max(small_max, radii[i]);
+    }
+  }
+  if (large.empty() || small.empty()) return false;
+  const CellGrid fine(box, 2.0 * small_max + skin_, n);
+  const CellGrid coarse(box, 2.0 * large_max + skin_, n);
+  // A large particle scans the fine cells within its reach of the small ones.
+  std::array<int, 3> reach_cells = {0, 0, 0};
+  for (int axis = 0; axis < 3; ++axis) {
+    reach_cells[axis] = static_cast<int>(
+        std::ceil((large_max + small_max + skin_) / fine.CellLength(axis, box)));
+    // Where a periodic axis is too short for the scan (or for the coarse grid) to meet every
+    // cell once, the one-grid build applies (it has its own length check).
+    if (box.periodic[axis] && (2 * reach_cells[axis] + 1 > fine.count[axis] ||
+                               coarse.count[axis] < 3 || fine.count[axis] < 3)) {
+      return false;
+    }
+  }
+  cell_size_ = fine.size;
+  const CellIndex small_cells = SortIntoCells(fine, box, positions, small);
+  const CellIndex large_cells = SortIntoCells(coarse, box, positions, large);
+  std::vector<std::vector<std::pair<int32_t, uint8_t>>> rows(n);
+  auto keep = [&](int32_t i, int32_t j, uint8_t shift_index) {
+    if (!pairable[i] && !pairable[j]) return;
+    const Eigen::Vector3d separation = positions[i] - positions[j] - shifts_[shift_index];
+    const double reach = radii[i] + radii[j] + skin_;
+    if (separation.squaredNorm() >= reach * reach) return;
+    // Stored under the member that comes first in memory order.
+    if (i < j) {
+      rows[i].emplace_back(j, shift_index);
+    } else {
+      rows[j].emplace_back(i, OppositeShift(shift_index));
+    }
+  };
+  for (const int32_t i : small) {
+    ForNeighbourCells(fine, small_cells, fine.Coordinates(positions[i], box), {1, 1, 1},
+                      [&](int32_t j, uint8_t shift_index) {
+                        if (j > i) keep(i, j, shift_index);
+                      });
+  }
+  for (const int32_t i : large) {
+    ForNeighbourCells(coarse, large_cells, coarse.Coordinates(positions[i], box), {1, 1, 1},
+                      [&](int32_t j, uint8_t shift_index) {
+                        if (j > i) keep(i, j, shift_index);
+                      });
+    std::array<int, 3> own_reach;
+    for (int axis = 0; axis < 3; ++axis) {
+      own_reach[axis] = static_cast<int>(
+          std::ceil((radii[i] + small_max + skin_) / fine.CellLength(axis, box)));
+    }
+    ForNeighbourCells(fine, small_cells, fine.Coordinates(positions[i], box), own_reach,
+                      [&](int32_t j, uint8_t shift_index) { keep(i, j, shift_index); });
+  }
+  for (int32_t i = 0; i < n; ++i) AppendRow(i, &rows[i]);
+  return true;
+}
+
+void VerletList::AppendRow(int32_t i, std::vector<std::pair<int32_t, uint8_t>>* row) {
+  // Sorted rows make the pair order a function of the configuration alone.
+  std::sort(row->begin(), row->end());
+  for (const auto& [j, shift_index] : *row) {
+    first_.push_back(i);
+    second_.push_back(j);
+    shift_index_.push_back(shift_index);
+  }
+  row_offsets_[i + 1] = static_cast<int64_t>(second_.size());
 }
 
 bool VerletList::NeedsRebuild(const std::vector<Eigen::Vector3d>& positions) const {

@@ -10,6 +10,7 @@
 #define GRANULAR_NEIGHBOR_VERLET_LIST_H_
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "Eigen/Core"
@@ -52,6 +53,26 @@ class VerletList {
   double cell_size() const { return cell_size_; }
 
  private:
+  // Radii above this multiple of the median radius are "large" (frames among membrane spheres,
+  // boulders among sand): one cell grid sized by the largest particle would put hundreds of
+  // small ones in a cell and make the small-small search quadratic in the cell occupancy.
+  static constexpr double kLargeRadiusRatio = 2.0;
+
+  // One grid of cell 2 r_max + skin, 27 cells around each particle.
+  void BuildOneGrid(const std::vector<Eigen::Vector3d>& positions,
+                    const std::vector<double>& radii, const std::vector<uint8_t>& pairable,
+                    const PeriodicBox& box);
+  // With large particles: small-small pairs on a grid sized by the small ones, large-large on
+  // one sized by the large ones, and each large particle scanning the small grid's cells
+  // within its reach. False (nothing built) when there are no large particles or a periodic
+  // axis is too short for the scans (BuildOneGrid then applies, or refuses the box); the pairs
+  // are the same as BuildOneGrid's either way.
+  bool BuildTwoLevel(const std::vector<Eigen::Vector3d>& positions,
+                     const std::vector<double>& radii, const std::vector<uint8_t>& pairable,
+                     const PeriodicBox& box);
+  // Sorts row i's (j, shift index) entries and appends them as row i.
+  void AppendRow(int32_t i, std::vector<std::pair<int32_t, uint8_t>>* row);
+
   std::vector<int64_t> row_offsets_;
   std::vector<int32_t> first_;
   std::vector<int32_t> second_;

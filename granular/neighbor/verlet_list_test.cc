@@ -1,5 +1,6 @@
 #include "granular/neighbor/verlet_list.h"
 
+#include <algorithm>
 #include <set>
 #include <utility>
 
@@ -9,24 +10,13 @@
 namespace granular {
 namespace {
 
-// The cell list must find exactly the pairs an O(N^2) minimum-image search finds.
-TEST(VerletListTest, MatchesBruteForceWithPeriodicImages) {
-  PeriodicBox box;
-  box.min = Eigen::Vector3d(0, 0, 0);
-  box.max = Eigen::Vector3d(10e-3, 8e-3, 12e-3);
-  box.periodic[0] = true;
-  box.periodic[1] = true;
-  Rng rng(1);
-  const int n = 600;
-  std::vector<Eigen::Vector3d> positions(n);
-  std::vector<double> radii(n);
+// The cell list must find exactly the pairs an O(N^2) minimum-image search finds, each once,
+// with a transposed index that lists every pair once under its second member, in order.
+void ExpectMatchesBruteForce(const PeriodicBox& box, const std::vector<Eigen::Vector3d>& positions,
+                             const std::vector<double>& radii, double skin,
+                             size_t min_expected_pairs, VerletList* out = nullptr) {
+  const int n = static_cast<int>(positions.size());
   std::vector<uint8_t> pairable(n, 1);
-  for (int i = 0; i < n; ++i) {
-    positions[i] = Eigen::Vector3d(rng.Uniform(0, 10e-3), rng.Uniform(0, 8e-3),
-                                   rng.Uniform(0, 12e-3));
-    radii[i] = rng.Uniform(0.4e-3, 0.6e-3);
-  }
-  const double skin = 0.1e-3;
   VerletList list;
   list.Build(positions, radii, pairable, box, skin);
 
@@ -34,6 +24,7 @@ TEST(VerletListTest, MatchesBruteForceWithPeriodicImages) {
   for (int i = 0; i < n; ++i) {
     for (int64_t p = list.row_begin(i); p < list.row_begin(i + 1); ++p) {
       const int j = list.second(p);
+      EXPECT_GT(j, i);
       const Eigen::Vector3d separation = positions[i] - positions[j] - list.shift(p);
       EXPECT_LT(separation.norm(), radii[i] + radii[j] + skin);
       EXPECT_TRUE(found.emplace(i, j).second) << "pair listed twice";
@@ -49,9 +40,8 @@ TEST(VerletListTest, MatchesBruteForceWithPeriodicImages) {
     }
   }
   EXPECT_EQ(found, expected);
-  EXPECT_GT(expected.size(), 100u);  // the fixture really has periodic and bulk pairs
+  EXPECT_GT(expected.size(), min_expected_pairs);  // the fixture really has pairs of each kind
 
-  // Transposed index: every pair appears once under its second member, in increasing order.
   int64_t seen = 0;
   for (int j = 0; j < n; ++j) {
     int64_t previous = -1;
@@ -64,6 +54,58 @@ TEST(VerletListTest, MatchesBruteForceWithPeriodicImages) {
     }
   }
   EXPECT_EQ(seen, list.pair_count());
+  if (out != nullptr) *out = list;
+}
+
+TEST(VerletListTest, MatchesBruteForceWithPeriodicImages) {
+  PeriodicBox box;
+  box.min = Eigen::Vector3d(0, 0, 0);
+  box.max = Eigen::Vector3d(10e-3, 8e-3, 12e-3);
+  box.periodic[0] = true;
+  box.periodic[1] = true;
+  Rng rng(1);
+  const int n = 600;
+  std::vector<Eigen::Vector3d> positions(n);
+  std::vector<double> radii(n);
+  for (int i = 0; i < n; ++i) {
+    positions[i] = Eigen::Vector3d(rng.Uniform(0, 10e-3), rng.Uniform(0, 8e-3),
+                                   rng.Uniform(0, 12e-3));
+    radii[i] = rng.Uniform(0.4e-3, 0.6e-3);
+  }
+  VerletList list;
+  ExpectMatchesBruteForce(box, positions, radii, 0.1e-3, 100, &list);
+  // No particle is large (above twice the median radius): one grid sized by the largest.
+  double max_radius = 0.0;
+  for (double r : radii) max_radius = std::max(max_radius, r);
+  EXPECT_EQ(list.cell_size(), 2.0 * max_radius + 0.1e-3);
+}
+
+// Large bodies among many small ones (frames of bounding radius ~7 mm in a membrane of 0.5 mm
+// spheres): the small spheres get a grid of their own size, the large ones scan it over their
+// reach. Same pairs as the brute force, with and without periodic axes (images of large-small
+// pairs included), and the small grid's cells are the small spheres' size.
+TEST(VerletListTest, LargeAmongSmallMatchesBruteForce) {
+  for (const bool periodic : {false, true}) {
+    PeriodicBox box;
+    box.min = Eigen::Vector3d(0, 0, 0);
+    box.max = Eigen::Vector3d(60e-3, 50e-3, 40e-3);
+    box.periodic[0] = periodic;
+    box.periodic[1] = periodic;
+    Rng rng(periodic ? 3 : 2);
+    std::vector<Eigen::Vector3d> positions;
+    std::vector<double> radii;
+    for (int i = 0; i < 3000; ++i) {
+      positions.emplace_back(rng.Uniform(0, 60e-3), rng.Uniform(0, 50e-3), rng.Uniform(0, 40e-3));
+      radii.push_back(rng.Uniform(0.45e-3, 0.55e-3));
+      if (i % 100 == 7) radii.back() = rng.Uniform(5e-3, 7e-3);  // 30 large, spread in memory
+    }
+    // Large bodies at the periodic seams and corners.
+    positions[7] = Eigen::Vector3d(0.5e-3, 25e-3, 20e-3);
+    positions[107] = Eigen::Vector3d(59.8e-3, 49.7e-3, 20e-3);
+    VerletList list;
+    ExpectMatchesBruteForce(box, positions, radii, 0.1e-3, 800, &list);
+    EXPECT_LT(list.cell_size(), 2.0 * 0.55e-3 + 0.1e-3 + 1e-12) << "periodic " << periodic;
+  }
 }
 
 TEST(VerletListTest, RebuildTriggersAfterHalfSkin) {
