@@ -246,10 +246,21 @@ int DetectLevelSetContact(const LevelSetShape& first, const Pose& pose_first,
   const Eigen::Matrix3d r_second = pose_second.orientation_WB.toRotationMatrix();
   const double area_factor =
       options.rule == LevelSetContactRule::kAreaWeighted && options.both_directions ? 0.5 : 1.0;
+  // A direction whose list the travel has not reached needs no frame (cached path).
+  auto reached = [&](int direction) {
+    const std::vector<NodeClearance>& list = cache->nodes[direction];
+    return !list.empty() && !(list.front().clearance > travel);
+  };
+  const bool need_first_in_second = !cached || rebuild || reached(0);
+  const bool need_second_in_first = !cached || rebuild || reached(1);
   const DirectionFrame first_in_second =
-      MakeDirectionFrame(pose_first, r_first, second, pose_second, r_second);
+      need_first_in_second
+          ? MakeDirectionFrame(pose_first, r_first, second, pose_second, r_second)
+          : DirectionFrame{};
   const DirectionFrame second_in_first =
-      MakeDirectionFrame(pose_second, r_second, first, pose_first, r_first);
+      need_second_in_first
+          ? MakeDirectionFrame(pose_second, r_second, first, pose_first, r_first)
+          : DirectionFrame{};
   thread_local std::vector<int32_t> candidates;
   if (cached) {
     if (rebuild) {
