@@ -347,6 +347,15 @@ void DemSystem::Rebuild(const HistoryMap* saved_histories, const RecordMap* save
   }
   const int32_t n = particles_.size();
   const int32_t block_size = force_block_size();
+  // Work estimate of each force block (rows plus listed pairs), for handing contiguous block
+  // ranges of equal estimated work to the threads.
+  const int32_t block_count = (n + block_size - 1) / block_size;
+  block_work_prefix_.assign(block_count + 1, 0);
+  for (int32_t block = 0; block < block_count; ++block) {
+    const int32_t end = std::min(n, (block + 1) * block_size);
+    block_work_prefix_[block + 1] = block_work_prefix_[block] + (end - block * block_size) +
+                                    (list_.row_begin(end) - list_.row_begin(block * block_size));
+  }
   crossing_offsets_.assign(n + 1, 0);
   crossing_pairs_.clear();
   for (int32_t j = 0; j < n; ++j) {
@@ -465,8 +474,26 @@ void DemSystem::ComputeForcesImpl(double closing_half_kick) {
   {
     double thread_worst_ratio = 0.0;
     int64_t thread_worst_pair = -1;
-#pragma omp for schedule(dynamic, 1)
-    for (int32_t block = 0; block < block_count; ++block) {
+    // A contiguous range of blocks per thread, of about equal estimated work: no dispatch per
+    // block and no cache lines shared between threads but at the range ends. Which thread
+    // runs a block never changes what the block computes.
+    const int64_t total_work = block_work_prefix_.back();
+#ifdef _OPENMP
+    const int threads = omp_get_num_threads();
+    const int thread = omp_get_thread_num();
+#else
+    const int threads = 1;
+    const int thread = 0;
+#endif
+    auto range_start = [&](int t) {
+      const int64_t target = total_work * t / threads;
+      return static_cast<int32_t>(
+          std::lower_bound(block_work_prefix_.begin(), block_work_prefix_.end() - 1, target) -
+          block_work_prefix_.begin());
+    };
+    const int32_t first_block = thread == 0 ? 0 : range_start(thread);
+    const int32_t last_block = thread == threads - 1 ? block_count : range_start(thread + 1);
+    for (int32_t block = first_block; block < last_block; ++block) {
       const int32_t block_begin = block * block_size;
       const int32_t block_end = std::min(n, block_begin + block_size);
       for (int32_t i = block_begin; i < block_end; ++i) {

@@ -269,6 +269,8 @@ class DemSystem {
   // wall distance changes by at most the centre's displacement, which stays below skin/2 until
   // the next build, so such a pair cannot touch before then and the force pass skips it.
   std::vector<uint8_t> wall_out_of_reach_;
+  // Prefix sums of the force blocks' work estimates (rows + listed pairs), set at each build.
+  std::vector<int64_t> block_work_prefix_;
 
   double time_ = 0.0;
   int64_t step_ = 0;
