@@ -169,14 +169,12 @@ cc_binary(
 
 # The ci subset of the blind suite: one effect case and one null case of the slab model. The test
 # generates its truths itself (blind --generate into TEST_TMPDIR) and simulates from a clean cache
-# (TEST_TMPDIR/cache), so it is deterministic and cannot read runs of an older engine.
-# Still tagged manual: deterministic now (5.8 min on one core incl. generation), but it FAILS:
-# slab_b (side-wall friction 0.42) is named base_friction_and_damping (AIC 10.09 vs 10.31, both
-# confirmed by their own runs) — the two effects are not separated by these slab observables.
+# (TEST_TMPDIR/cache), so it is deterministic and cannot read runs of an older engine. slab_b
+# (side-wall friction) is the case the narrow channel alone could not tell from base friction and
+# damping; the wide-channel calibration condition separates them (README, "Geometries").
 sh_test(
     name = "blind_ci_test",
     size = "large",
-    tags = ["manual"],
     srcs = ["blind_ci_test.sh"],
     data = [":blind_suite"] + glob(["configs/*.pbtxt", "models/*.pbtxt"]),
 )

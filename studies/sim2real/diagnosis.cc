@@ -21,12 +21,13 @@ constexpr int kGridPointsPerAxis = 41;     // k >= 2: 41^k grid, then coordinate
 constexpr int kRefineRounds = 4;
 constexpr double kBoundFraction = 0.01;    // "at a bound": within 1 % of the hull's width
 constexpr double kAmbiguousDeltaAic = 2.0; // Burnham & Anderson: ΔAIC < 2 is no evidence
-// Sequential design: the best `kRefinedCandidates` candidates whose surrogate fit is consistent
-// are run at their fitted point (K seeds, calibration conditions), the run added to the
-// surrogate, and refitted, up to kMaxRefinements times or until the fit moves less than
-// kConvergedFraction of the hull width (and of half its σ) in every parameter.
+// Sequential design: the best `kRefinedCandidates` candidates (those whose surrogate fit is
+// consistent first, then any that lowers χ², by AIC) are run at their fitted point (K seeds,
+// calibration conditions), the run added to the surrogate, and refitted, up to kMaxRefinements
+// times or until the fit moves less than kConvergedFraction of the hull width (and of half its
+// σ) in every parameter; the candidate reports its best verified point (the incumbent).
 constexpr int kRefinedCandidates = 3;
-constexpr int kMaxRefinements = 3;
+constexpr int kMaxRefinements = 5;
 constexpr double kConvergedFraction = 0.02;
 // Correlation length of the discrepancy correction, in hull widths.
 constexpr double kCorrectionLength = 0.25;
@@ -133,6 +134,10 @@ struct Surrogate {
   }
 
   void AddPoint(RunPoint point) {
+    // The baseline is the first point, with no miss (the quadratic passes through it): without
+    // it the correction learnt at a run point leaks to the baseline's own value, and a fit there
+    // could claim a gap the baseline runs show (heap_c fitted mu_r = 0 with chi2 11 of 124).
+    if (points.empty()) points.push_back(RunPoint{p0, y0, baseline_runs});
     points.push_back(std::move(point));
     const size_t n = y0.size();
     inverse.assign(n, {});
@@ -156,7 +161,9 @@ struct Surrogate {
         sum2 += r[a] * r[a];
       }
       const double noise_floor = seed_sd[i] * seed_sd[i] / baseline_runs;
-      amplitude2[i] = std::max(sum2 / u.size(), noise_floor);
+      // The baseline (point 0) is not a miss.
+      const size_t misses = u.size() > 1 && u[0] == 0 ? u.size() - 1 : u.size();
+      amplitude2[i] = std::max(sum2 / misses, noise_floor);
       Eigen::MatrixXd k(u.size(), u.size());
       for (size_t a = 0; a < u.size(); ++a)
         for (size_t b = 0; b < u.size(); ++b)
@@ -387,6 +394,14 @@ absl::StatusOr<proto::DiagnosisResult> Diagnose(const MeasurementSet& measuremen
   const bool gap = result.calibration_p_value() < options.alpha;
 
   // (2) WHICH.
+  std::map<std::string, ConditionRows> calibration_conditions;
+  for (const auto& [label, group] : by_condition)
+    for (int i : group.rows)
+      if (rows[i].split == Split::kCalibration) calibration_conditions[label] = group;
+  // The surrogate is fitted on the calibration rows only; with verification runs the validation
+  // "after" comes from runs, so the design runs need only the calibration conditions.
+  const std::map<std::string, ConditionRows>& design_conditions =
+      options.verify ? calibration_conditions : by_condition;
   std::vector<const EffectDefinition*> effects;
   if (!options.only_effect.empty()) {
     const EffectDefinition* e = EffectRegistry::Global().Find(options.only_effect);
@@ -449,7 +464,7 @@ absl::StatusOr<proto::DiagnosisResult> Diagnose(const MeasurementSet& measuremen
       for (int d = 0; d < 2; ++d) {
         EffectSetting setting{effect, sur.p0};
         setting.values[j] = sur.design[j][d];
-        auto runs = RunSeeds(simulator, by_condition, n_rows, setting, model.first_seed,
+        auto runs = RunSeeds(simulator, design_conditions, n_rows, setting, model.first_seed,
                              model.design_seeds);
         if (!runs.ok()) {
           // A design point the engine cannot run (e.g. an overlap guard) drops the candidate,
@@ -463,24 +478,48 @@ absl::StatusOr<proto::DiagnosisResult> Diagnose(const MeasurementSet& measuremen
       }
     }
     if (!applicable) continue;
+    // A fourth point per parameter, in the middle of the widest gap between the baseline and the
+    // two design points, enters through the discrepancy correction: a response that bends
+    // between the quadratic's nodes (rolling resistance rising steeply from 0, then levelling
+    // off) is caught before any candidate is ranked, and its miss widens the surrogate's variance.
+    for (size_t j = 0; j < k; ++j) {
+      std::array<double, 3> nodes = {sur.p0[j], sur.design[j][0], sur.design[j][1]};
+      std::sort(nodes.begin(), nodes.end());
+      const double x = nodes[1] - nodes[0] >= nodes[2] - nodes[1] ? 0.5 * (nodes[0] + nodes[1])
+                                                                  : 0.5 * (nodes[1] + nodes[2]);
+      EffectSetting setting{effect, sur.p0};
+      setting.values[j] = x;
+      auto runs = RunSeeds(simulator, design_conditions, n_rows, setting, model.first_seed,
+                           model.design_seeds);
+      if (!runs.ok()) continue;  // e.g. an overlap guard: the quadratic alone
+      RunPoint point{setting.values, Predictions(n_rows, std::nan("")), model.design_seeds};
+      const Predictions mean = Mean(*runs);
+      for (const auto& [label, group] : design_conditions)
+        for (int i : group.rows) point.mean[i] = mean[i];
+      sur.AddPoint(std::move(point));
+    }
     FitCandidate(rows, sur, y0, sigma_total, chi0, n_cal, c);
     c->set_surrogate_chi_squared(c->chi_squared());
     surrogates[effect->name] = std::move(sur);
   }
 
-  // Sequential design (trust-region model management): run the best consistent candidates at
-  // their fitted point, add the runs to their surrogates, refit; the verified χ² is that of the
-  // runs at the last point, and a candidate whose own runs miss the data cannot be named.
-  std::map<std::string, ConditionRows> calibration_conditions;
-  for (const auto& [label, group] : by_condition)
-    for (int i : group.rows)
-      if (rows[i].split == Split::kCalibration) calibration_conditions[label] = group;
+  // Sequential design (trust-region model management): run the best candidates at their fitted
+  // point, add the runs to their surrogates, refit; the verified χ² is that of the runs at the
+  // best verified point, and a candidate whose own runs miss the data cannot be named.
   {
     std::vector<proto::CandidateResult*> order;
+    // Every candidate that lowers χ² is eligible, not only those whose surrogate fit is already
+    // consistent: a quadratic through three points can miss a strongly non-linear response (a
+    // large base friction / damping change), and only runs at the fit tell a candidate that
+    // cannot close the gap from a surrogate that cannot. Surrogate-consistent candidates first,
+    // then by AIC.
     for (proto::CandidateResult& c : *result.mutable_candidates())
-      if (c.available() && c.applicable() && c.p_value() >= options.alpha) order.push_back(&c);
-    std::sort(order.begin(), order.end(),
-              [](const auto* a, const auto* b) { return a->aic() < b->aic(); });
+      if (c.available() && c.applicable() && c.chi_squared_reduction() > 0.0) order.push_back(&c);
+    std::sort(order.begin(), order.end(), [&](const auto* a, const auto* b) {
+      const bool ca = a->p_value() >= options.alpha, cb = b->p_value() >= options.alpha;
+      if (ca != cb) return ca;
+      return a->aic() < b->aic();
+    });
     if (!gap) order.clear();  // nothing to explain: no refinement runs
     if (order.size() > static_cast<size_t>(kRefinedCandidates)) order.resize(kRefinedCandidates);
     for (proto::CandidateResult* c : order) {
@@ -499,21 +538,31 @@ absl::StatusOr<proto::DiagnosisResult> Diagnose(const MeasurementSet& measuremen
         runs_added += K;
         RunPoint point{at, Predictions(n_rows, std::nan("")), K};
         const Predictions mean = Mean(*runs);
+        // Seed noise of the K-run mean as in the validation (3): the larger of the baseline's
+        // and these runs' own scatter.
+        const Predictions run_sd = SampleSd(*runs, mean);
         double verified = 0.0;
         for (const auto& [label, group] : calibration_conditions) {
           for (int i : group.rows) {
             point.mean[i] = mean[i];
             if (rows[i].split != Split::kCalibration) continue;
             const double d = mean[i] - rows[i].value;
-            verified += d * d / (rows[i].uncertainty * rows[i].uncertainty + var0[i]);
+            const double sd = std::max(seed_sd[i], run_sd[i]);
+            verified += d * d / (rows[i].uncertainty * rows[i].uncertainty + sd * sd / K);
           }
         }
-        c->set_verified(true);
-        c->set_verified_chi_squared(verified);
-        c->set_verified_p_value(analysis::ChiSquaredSurvival(
-            verified, std::max<double>(1, n_cal - c->parameters_size())));
-        c->clear_verified_parameters();
-        for (double v : at) c->add_verified_parameters(v);
+        // The incumbent is the best point the runs have verified (as in any trust-region or
+        // surrogate-based optimisation, the reported solution is an evaluated point, not the
+        // surrogate's optimum): where a parameter is nearly unidentifiable (μ_b under strong
+        // damping) the fit wanders along the valley and the last point need not be the best.
+        if (!c->verified() || verified < c->verified_chi_squared()) {
+          c->set_verified(true);
+          c->set_verified_chi_squared(verified);
+          c->set_verified_p_value(analysis::ChiSquaredSurvival(
+              verified, std::max<double>(1, n_cal - c->parameters_size())));
+          c->clear_verified_parameters();
+          for (double v : at) c->add_verified_parameters(v);
+        }
         sur.AddPoint(std::move(point));
         FitCandidate(rows, sur, y0, sigma_total, chi0, n_cal, c);
         bool converged = true;
@@ -525,6 +574,13 @@ absl::StatusOr<proto::DiagnosisResult> Diagnose(const MeasurementSet& measuremen
         if (converged) break;
       }
       c->set_refinement_runs(runs_added);
+      // Report the incumbent: the validation runs and the scorer see the verified point (the
+      // Δχ² = 1 σ of the last surrogate fit is kept).
+      if (c->verified()) {
+        for (int j = 0; j < c->parameters_size(); ++j) {
+          c->set_parameters(j, c->verified_parameters(j));
+        }
+      }
     }
   }
   // Notes, once the fits are final.
@@ -546,7 +602,7 @@ absl::StatusOr<proto::DiagnosisResult> Diagnose(const MeasurementSet& measuremen
     c.set_note(absl::StrJoin(notes, "; "));
   }
 
-  // Rank by AIC.
+  // Rank: confirmed by their own runs first (by the runs' AIC), then the surrogate's AIC.
   std::vector<proto::CandidateResult*> ranked;
   for (proto::CandidateResult& c : *result.mutable_candidates())
     if (c.available() && c.applicable()) ranked.push_back(&c);
@@ -556,9 +612,14 @@ absl::StatusOr<proto::DiagnosisResult> Diagnose(const MeasurementSet& measuremen
     return c->p_value() >= options.alpha && c->verified() &&
            c->verified_p_value() >= options.alpha;
   };
+  // Among confirmed candidates the runs' own χ² decides (vchi2 + 2k, an AIC of the runs at the
+  // verified point): the surrogate's χ² is an interpolation, the runs are the model itself.
+  const auto standing = [&](const proto::CandidateResult* c) {
+    return gap && confirmed(c) ? c->verified_chi_squared() + 2.0 * c->parameters_size() : c->aic();
+  };
   std::stable_sort(ranked.begin(), ranked.end(), [&](const auto* a, const auto* b) {
     if (gap && confirmed(a) != confirmed(b)) return confirmed(a);
-    return a->aic() < b->aic();
+    return standing(a) < standing(b);
   });
   for (size_t r = 0; r < ranked.size(); ++r) ranked[r]->set_rank(static_cast<int>(r + 1));
 
@@ -583,10 +644,11 @@ absl::StatusOr<proto::DiagnosisResult> Diagnose(const MeasurementSet& measuremen
         best->effect(), FormatValues(names, values, sigmas), chi0, best->chi_squared(), n_cal,
         result.calibration_p_value());
     if (ranked.size() > 1 && confirmed(ranked[1]) &&
-        ranked[1]->aic() - best->aic() < kAmbiguousDeltaAic) {
+        standing(ranked[1]) - standing(best) < kAmbiguousDeltaAic) {
+      const double delta = standing(ranked[1]) - standing(best);
       absl::StrAppend(&text, absl::StrFormat("; runner-up %s within dAIC = %.1f (not distinguished "
                                              "by these data)",
-                                             ranked[1]->effect(), ranked[1]->aic() - best->aic()));
+                                             ranked[1]->effect(), delta));
     }
     if (!unreachable.empty()) {
       absl::StrAppend(&text, "; cannot reach the data within their priors: ",

@@ -13,9 +13,11 @@
 //      adds to σ_tot². Parameters are fitted on the calibration split inside the hull of the
 //      prior and the baseline; σ_p is the half-width of the Δχ² = 1 profile interval.
 //      AIC = χ² + 2k, BIC = χ² + k ln n, the baseline's are its χ². pattern_cosine is the
-//      cosine between the standardised residual vector and the fitted change. Ranked by AIC.
-//      Verdict: no significant gap; one effect (best AIC, its fit consistent: p ≥ alpha); or
-//      not explained by any candidate.
+//      cosine between the standardised residual vector and the fitted change. A fourth point
+//      per parameter and the sequential-design runs enter through a discrepancy correction;
+//      candidates confirmed by their own runs rank first, by the runs' χ² + 2k, then the rest
+//      by AIC (README, "Method"). Verdict: no significant gap; one effect (the best-ranked,
+//      confirmed); or not explained by any candidate.
 //  (3) HOW FAR. Validation-split χ²/dof and RMS z before (baseline) and after (verification
 //      runs at the fitted parameters, `baseline_seeds` seeds), their ratio and the shrink of
 //      the excess χ² over its expectation n: 1 − max(χ²_after − n, 0)/(χ²_before − n).

@@ -272,9 +272,14 @@ EffectDefinition ParticleFriction() {
   e.description =
       "re-calibrated inter-particle sliding friction mu_p (the baseline's own parameter; the "
       "thesis sweeps it 0.1-0.8 in Fig. C.1(b))";
+  // Searched over the thesis's sweep [0.1, 0.8] (the App. C.1 argument needs the whole of it:
+  // "mu_p saturates"); present only in [0.1, 0.3], at least 0.1 below the baseline's 0.4: above
+  // it the piles' final shape saturates (thesis Fig. C.1(b); README, "Effects") and a
+  // re-calibration there changes nothing the measurements can see.
   e.parameters = {{"mu_p", "1", 0.1, 0.8,
                    {"contact.default_pair.sliding_friction",
-                    "contact.pairs[particle,particle].sliding_friction"}}};
+                    "contact.pairs[particle,particle].sliding_friction"},
+                   0.1, 0.3}};
   e.baseline = [](const proto::Study& s) -> absl::StatusOr<Values> {
     const std::string m = FreeParticleMaterials(s).front();
     return Values{Pair(s, m, m).sliding_friction()};

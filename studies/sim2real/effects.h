@@ -7,7 +7,9 @@
 #ifndef STUDIES_SIM2REAL_EFFECTS_H_
 #define STUDIES_SIM2REAL_EFFECTS_H_
 
+#include <cmath>
 #include <functional>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -22,9 +24,17 @@ namespace granular::sim2real {
 struct EffectParameter {
   std::string name;
   std::string unit;
+  // The range the diagnosis searches (design points and fit hull, with the baseline's value).
   double prior_min = 0.0;
   double prior_max = 0.0;
   std::vector<std::string> config_fields;
+  // The range in which the effect counts as *present* (blind truths draw from it), where it is
+  // narrower than the searched range: e.g. a re-calibrated mu_p above the baseline's 0.4, where
+  // the piles' shape saturates (thesis App. C.1), is not a detectable change. NaN = the prior.
+  double present_min = std::numeric_limits<double>::quiet_NaN();
+  double present_max = std::numeric_limits<double>::quiet_NaN();
+  double PresentMin() const { return std::isnan(present_min) ? prior_min : present_min; }
+  double PresentMax() const { return std::isnan(present_max) ? prior_max : present_max; }
 };
 
 struct EffectDefinition {

@@ -35,8 +35,8 @@ std::string FormatReport(const proto::DiagnosisResult& r) {
                                         r.calibration_before().points(),
                                         r.calibration_before().chi_squared_per_dof(),
                                         r.calibration_p_value()));
-  absl::StrAppend(&out, "== (2) WHICH effect (fitted on the calibration split; confirmed by their own runs first, then AIC;\n"
-                       "   vchi2 = chi2 of K runs at the last verified point, '-' = not refined)\n");
+  absl::StrAppend(&out, "== (2) WHICH effect (fitted on the calibration split; confirmed by their own runs first, by vchi2 + 2k, then AIC;\n"
+                       "   vchi2 = chi2 of K runs at the best verified point, the parameters shown; '-' = not refined)\n");
   absl::StrAppend(&out, absl::StrFormat("%4s %-26s %-40s %9s %9s %9s %9s %7s %8s %9s  %s\n", "rank",
                                         "effect", "parameters", "chi2", "d_chi2", "AIC", "BIC",
                                         "cos", "p", "vchi2", "note"));
