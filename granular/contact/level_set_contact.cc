@@ -93,11 +93,7 @@ void ListNearNodes(const LevelSetShape& master, const LevelSetShape& slave,
     if (clearance > margin) continue;
     list->push_back({clearance, -phi, z});
   }
-  std::sort(list->begin(), list->end(), [](const NodeClearance& a, const NodeClearance& b) {
-    if (a.clearance != b.clearance) return a.clearance < b.clearance;
-    if (a.depth != b.depth) return a.depth > b.depth;
-    return a.node < b.node;
-  });
+  std::sort(list->begin(), list->end(), ClearanceOrder);
 }
 
 // Tests node z of `master` against the level set of `slave`; appends it when it penetrates.
@@ -151,14 +147,6 @@ double TravelSinceBuild(const LevelSetNodeCache& cache, const LevelSetShape& fir
   return travel * (1.0 + 1e-9);
 }
 
-// True when the travel has reached no listed node's clearance in either direction.
-bool NoListedNodeReached(const LevelSetNodeCache& cache, double travel) {
-  for (const std::vector<NodeClearance>& list : cache.nodes) {
-    if (!list.empty() && !(list.front().clearance > travel)) return false;
-  }
-  return true;
-}
-
 // Separating-axis test of the two reach boxes (oriented boxes in the world; Gottschalk, Lin &
 // Manocha 1996, "OBBTree", 15 axes). False only when an axis separates them, in which case no
 // node of either body can reach the other's negative region. The boxes are inflated by a
@@ -208,7 +196,7 @@ bool NodeCacheRulesOutContact(const LevelSetNodeCache& cache, const LevelSetShap
                               const Pose& pose_second, const LevelSetContactOptions& options) {
   if (!cache.valid || !(options.node_cache_margin_fraction > 0.0)) return false;
   const double travel = TravelSinceBuild(cache, first, pose_first, second, pose_second);
-  return travel < cache.margin && NoListedNodeReached(cache, travel);
+  return travel < cache.margin && !cache.Reached(0, travel) && !cache.Reached(1, travel);
 }
 
 double RotationChangeBound(const Eigen::Quaterniond& q0, const Eigen::Quaterniond& q) {
@@ -240,19 +228,15 @@ int DetectLevelSetContact(const LevelSetShape& first, const Pose& pose_first,
     travel = cache->valid ? TravelSinceBuild(*cache, first, pose_first, second, pose_second) : 0.0;
     rebuild = !cache->valid || !(travel < cache->margin);
     // Most listed pairs of a resting pile: no node can have reached the other body yet.
-    if (!rebuild && NoListedNodeReached(*cache, travel)) return 0;
+    if (!rebuild && !cache->Reached(0, travel) && !cache->Reached(1, travel)) return 0;
   }
   const Eigen::Matrix3d r_first = pose_first.orientation_WB.toRotationMatrix();
   const Eigen::Matrix3d r_second = pose_second.orientation_WB.toRotationMatrix();
   const double area_factor =
       options.rule == LevelSetContactRule::kAreaWeighted && options.both_directions ? 0.5 : 1.0;
   // A direction whose list the travel has not reached needs no frame (cached path).
-  auto reached = [&](int direction) {
-    const std::vector<NodeClearance>& list = cache->nodes[direction];
-    return !list.empty() && !(list.front().clearance > travel);
-  };
-  const bool need_first_in_second = !cached || rebuild || reached(0);
-  const bool need_second_in_first = !cached || rebuild || reached(1);
+  const bool need_first_in_second = !cached || rebuild || cache->Reached(0, travel);
+  const bool need_second_in_first = !cached || rebuild || cache->Reached(1, travel);
   const DirectionFrame first_in_second =
       need_first_in_second
           ? MakeDirectionFrame(pose_first, r_first, second, pose_second, r_second)

@@ -78,6 +78,14 @@ struct NodeClearance {
   int32_t node = 0;
 };
 
+// The order of a node list: ascending clearance, then descending depth (deepest first), then
+// node index (a deterministic order for ties).
+inline bool ClearanceOrder(const NodeClearance& a, const NodeClearance& b) {
+  if (a.clearance != b.clearance) return a.clearance < b.clearance;
+  if (a.depth != b.depth) return a.depth > b.depth;
+  return a.node < b.node;
+}
+
 // What one pair's last full search learnt about where each node is, so that while the bodies
 // have moved little since, only the nodes that may have reached the other body are tested (the
 // temporal coherence of a Verlet list, applied to surface nodes). Each listed node carries its
@@ -92,9 +100,14 @@ struct LevelSetNodeCache {
   Pose pose_first;   // poses at the build
   Pose pose_second;
   double margin = 0.0;                  // [m] node travel the lists stay valid for
-  // Per direction (0: nodes of `first`): ascending clearance, then descending depth.
+  // Per direction (0: nodes of `first`), in ClearanceOrder.
   std::vector<NodeClearance> nodes[2];
   int64_t builds = 0;                   // full searches so far (for tests and statistics)
+
+  // True when `travel` has reached the clearance of some listed node of `direction`.
+  bool Reached(int direction, double travel) const {
+    return !nodes[direction].empty() && !(nodes[direction].front().clearance > travel);
+  }
 };
 
 // True when `cache` alone proves that no node of the pair penetrates at these poses (lists valid,

@@ -683,6 +683,13 @@ ContactBody DemSystem::BodyView(int32_t i, const Eigen::Vector3d& shift) const {
 double DemSystem::LevelSetPair(int32_t i, int32_t j, int64_t pair, int32_t block_end,
                                double dt) {
   Particles& p = particles_;
+  auto not_touching = [&] {
+    if (pair_touching_[pair]) {
+      pair_history_[pair] = ContactHistory{};
+      pair_touching_[pair] = 0;
+    }
+    return 0.0;
+  };
   if (p.is_level_set(i) && p.is_level_set(j)) {
     // A resting pile lists many pairs whose node lists already rule contact out.
     Pose pose_i, pose_j;
@@ -693,12 +700,8 @@ double DemSystem::LevelSetPair(int32_t i, int32_t j, int64_t pair, int32_t block
     if (NodeCacheRulesOutContact(level_set_node_caches_[pair], (*shapes_)[p.shape[i]], pose_i,
                                  (*shapes_)[p.shape[j]], pose_j,
                                  settings_.level_set_contact.options)) {
-      level_set_pair_records_[pair].clear();
-      if (pair_touching_[pair]) {
-        pair_history_[pair] = ContactHistory{};
-        pair_touching_[pair] = 0;
-      }
-      return 0.0;
+      level_set_pair_records_[pair].clear();  // as LevelSetPairContact leaves them
+      return not_touching();
     }
   }
   thread_local std::vector<LevelSetContactPoint> scratch;
@@ -707,13 +710,7 @@ double DemSystem::LevelSetPair(int32_t i, int32_t j, int64_t pair, int32_t block
       BodyView(i, Eigen::Vector3d::Zero()), BodyView(j, list_.shift(pair)),
       pairs_.Get(p.material[i], p.material[j]), effective_mass, dt, settings_.level_set_contact,
       &level_set_pair_records_[pair], &scratch, &level_set_node_caches_[pair]);
-  if (!result.touching) {
-    if (pair_touching_[pair]) {
-      pair_history_[pair] = ContactHistory{};
-      pair_touching_[pair] = 0;
-    }
-    return 0.0;
-  }
+  if (!result.touching) return not_touching();
   pair_touching_[pair] = 1;
   pair_force_[pair] = result.force;
   p.force[i] += result.force;

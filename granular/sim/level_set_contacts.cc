@@ -188,7 +188,7 @@ LevelSetContactResult LevelSetWallContact(const ContactBody& body, const Wall& w
                (1.0 + 1e-9);
     }
     rebuild = !cache.valid || !(travel < cache.margin);
-    if (!rebuild && (cache.nodes[0].empty() || cache.nodes[0].front().clearance > travel)) {
+    if (!rebuild && !cache.Reached(0, travel)) {
       records->clear();
       return result;
     }
@@ -245,11 +245,7 @@ LevelSetContactResult LevelSetWallContact(const ContactBody& body, const Wall& w
           cache.nodes[0].push_back({clearance, -clearance, static_cast<int32_t>(z)});
         }
       }
-      std::sort(cache.nodes[0].begin(), cache.nodes[0].end(),
-                [](const NodeClearance& a, const NodeClearance& b) {
-                  return a.clearance < b.clearance ||
-                         (a.clearance == b.clearance && a.node < b.node);
-                });
+      std::sort(cache.nodes[0].begin(), cache.nodes[0].end(), ClearanceOrder);
     }
     // The list runs deepest first. With kMaxPenetration a node whose overlap cannot exceed the
     // deepest one found (its overlap at the build plus the travel: a plane distance is
