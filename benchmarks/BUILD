@@ -5,6 +5,7 @@ cc_binary(
     tags = ["benchmark"],
     deps = [
         "//granular/common:rng",
+        "//granular/contact:hooke_batch",
         "//granular/contact:hooke_contact",
         "//granular/contact:rolling_resistance",
         "@system_libs//:benchmark_main",

@@ -1,10 +1,13 @@
-// Micro-benchmark of the Hookean contact kernel with epsd2 rolling resistance, one contact per
-// iteration on a working set of contacts that fits in L1 (so it measures arithmetic, not
-// memory). Run: bazel run //benchmarks:contact_kernel_benchmark -- --benchmark_format=json
+// Micro-benchmark of the Hookean contact kernel with epsd2 rolling resistance on a working set
+// of contacts that fits in L1 (so it measures arithmetic, not memory): the scalar kernel one
+// contact per iteration, and the batch kernel (hooke_batch.h) 256 contacts per call at each
+// instruction set the CPU runs. Run:
+//   bazel run //benchmarks:contact_kernel_benchmark -- --benchmark_format=json
 #include <vector>
 
 #include "benchmark/benchmark.h"
 #include "granular/common/rng.h"
+#include "granular/contact/hooke_batch.h"
 #include "granular/contact/hooke_contact.h"
 #include "granular/contact/rolling_resistance.h"
 
@@ -46,6 +49,69 @@ void BM_HookeContactWithRolling(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_HookeContactWithRolling);
+
+// The same law through the batch kernel: 256 touching pairs of 512 spheres, one coefficient row.
+void BM_HookeBatch(benchmark::State& state) {
+  const HookeBatchIsa isa = ResolveHookeBatchIsa(static_cast<HookeBatchIsa>(state.range(0)));
+  state.SetLabel(HookeBatchIsaName(isa));
+  HookeBatchCoefficients coefficients;
+  coefficients.normal_stiffness = 3185.435;  // shared/anchors/settle/params.json
+  coefficients.tangential_stiffness = 910.124;
+  coefficients.absolute_normal_damping = 6.80063e-3;
+  coefficients.sliding_friction = 0.4;
+  coefficients.rolling_friction = 0.03;
+  coefficients.rolling_stiffness_factor = 2.25 * 3185.435 * 0.03 * 0.03;
+  constexpr int kContacts = 256;
+  constexpr int kPadded = kContacts + kHookeBatchPadding;
+  Rng rng(1);
+  std::vector<double> velocity(6 * kContacts), spin(6 * kContacts), radius(2 * kContacts, 5.6e-4),
+      inverse_mass(2 * kContacts, 1.0 / 1.82e-6);
+  for (auto* v : {&velocity, &spin}) {
+    for (double& x : *v) x = rng.Normal() * (v == &velocity ? 1e-2 : 1.0);
+  }
+  std::vector<int32_t> first(kPadded), second(kPadded), rows(kPadded, 0);
+  std::vector<int64_t> pairs(kPadded);
+  std::vector<double> separation[3], distance_sq(kPadded), out[10];
+  for (auto& v : separation) v.resize(kPadded);
+  for (auto& v : out) v.resize(kPadded);
+  for (int c = 0; c < kPadded; ++c) {
+    const int k = c < kContacts ? c : kContacts - 1;
+    first[c] = 2 * k;
+    second[c] = 2 * k + 1;
+    pairs[c] = k;
+    const Eigen::Vector3d normal =
+        Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal()).normalized();
+    const Eigen::Vector3d s = normal * (1.12e-3 - rng.Uniform(0, 1e-5));
+    for (int a = 0; a < 3; ++a) separation[a][c] = s[a];
+    distance_sq[c] = s.squaredNorm();
+  }
+  std::vector<ContactHistory> histories(kContacts);
+  HookeBatchParticles particles{velocity.data(), spin.data(), radius.data(), inverse_mass.data()};
+  HookeBatchContacts contacts;
+  contacts.count = kContacts;
+  contacts.first = first.data();
+  contacts.second = second.data();
+  contacts.pair = pairs.data();
+  contacts.coefficients = rows.data();
+  contacts.distance_sq = distance_sq.data();
+  for (int a = 0; a < 3; ++a) {
+    contacts.separation[a] = separation[a].data();
+    contacts.force[a] = out[a].data();
+    contacts.torque_first[a] = out[3 + a].data();
+    contacts.torque_second[a] = out[6 + a].data();
+  }
+  contacts.overlap_ratio = out[9].data();
+  for (auto _ : state) {
+    HookeBatch(isa, &coefficients, particles, histories.data()->tangential_displacement.data(),
+               5.32999e-6, contacts);
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * kContacts);
+}
+BENCHMARK(BM_HookeBatch)
+    ->Arg(static_cast<int>(HookeBatchIsa::kSse2))
+    ->Arg(static_cast<int>(HookeBatchIsa::kAvx2))
+    ->Arg(static_cast<int>(HookeBatchIsa::kAvx512));
 
 }  // namespace
 }  // namespace granular

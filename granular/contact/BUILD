@@ -61,3 +61,70 @@ cc_test(
         "@system_libs//:gtest_main",
     ],
 )
+
+# The batch contact kernel: one object per instruction set, each with its own -m flags
+# (hooke_batch.h explains why they share no inline C++); hooke_batch.cc picks the widest the
+# CPU runs. No -mfma: lanes must round exactly as the scalar kernel does.
+cc_library(
+    name = "hooke_batch_sse2",
+    srcs = ["hooke_batch_sse2.cc"],
+    hdrs = ["hooke_batch.h"],
+    textual_hdrs = ["hooke_batch_body.inc"],
+    visibility = ["//visibility:private"],
+)
+
+cc_library(
+    name = "hooke_batch_avx2",
+    srcs = ["hooke_batch_avx2.cc"],
+    hdrs = ["hooke_batch.h"],
+    copts = ["-mavx2"],
+    textual_hdrs = ["hooke_batch_body.inc"],
+    visibility = ["//visibility:private"],
+)
+
+cc_library(
+    name = "hooke_batch_avx512",
+    srcs = ["hooke_batch_avx512.cc"],
+    hdrs = ["hooke_batch.h"],
+    copts = ["-mavx512f"],
+    textual_hdrs = ["hooke_batch_body.inc"],
+    visibility = ["//visibility:private"],
+)
+
+cc_library(
+    name = "touching_pairs_avx512",
+    srcs = ["touching_pairs_avx512.cc"],
+    hdrs = ["hooke_batch.h"],
+    copts = [
+        "-mavx512f",
+        "-mavx512vl",
+        "-mbmi2",
+    ],
+    visibility = ["//visibility:private"],
+)
+
+cc_library(
+    name = "hooke_batch",
+    srcs = ["hooke_batch.cc"],
+    hdrs = ["hooke_batch.h"],
+    deps = [
+        ":hooke_batch_avx2",
+        ":hooke_batch_avx512",
+        ":hooke_batch_sse2",
+        ":touching_pairs_avx512",
+    ],
+)
+
+cc_test(
+    name = "hooke_batch_test",
+    size = "small",
+    srcs = ["hooke_batch_test.cc"],
+    deps = [
+        ":hooke_batch",
+        ":hooke_contact",
+        ":pair_parameters",
+        ":rolling_resistance",
+        "@system_libs//:eigen",
+        "@system_libs//:gtest_main",
+    ],
+)

@@ -50,6 +50,11 @@ class VerletList {
   int64_t transposed_begin(int32_t j) const { return transposed_offsets_[j]; }
   int64_t transposed_pair(int64_t k) const { return transposed_pairs_[k]; }
   int32_t first_of(int64_t pair) const { return first_[pair]; }
+  // The same per-pair arrays, raw, for the batch kernels (hooke_batch.h).
+  const int32_t* first_data() const { return first_.data(); }
+  const int32_t* second_data() const { return second_.data(); }
+  const uint8_t* shift_index_data() const { return shift_index_.data(); }
+  const double* shifts_data() const { return shifts_.data()->data(); }
   double cell_size() const { return cell_size_; }
 
  private:

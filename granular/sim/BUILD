@@ -23,7 +23,10 @@ cc_library(
 
 cc_library(
     name = "dem_system",
-    srcs = ["dem_system.cc"],
+    srcs = [
+        "dem_system.cc",
+        "sphere_pair_batch.cc",
+    ],
     hdrs = ["dem_system.h"],
     copts = ["-fopenmp"],
     deps = [
@@ -32,6 +35,7 @@ cc_library(
         "//granular/boundary:membrane",
         "//granular/boundary:wall",
         "//granular/common:check",
+        "//granular/contact:hooke_batch",
         "//granular/contact:hooke_contact",
         "//granular/contact:pair_parameters",
         "//granular/contact:rolling_resistance",

@@ -69,6 +69,7 @@ DemSystem::DemSystem(const SystemSettings& settings, Particles particles,
                    "level-set bodies cannot follow a wall's prescribed motion");
     has_level_set_ = true;
   }
+  ChoosePairKernel();
   if (has_level_set_) {
     level_set_wall_records_.assign(wall_history_.size(), {});
     if (settings_.level_set_contact.options.rule == LevelSetContactRule::kAreaWeighted) {
@@ -499,6 +500,11 @@ void DemSystem::ComputeForcesImpl(double closing_half_kick) {
       for (int32_t i = block_begin; i < block_end; ++i) {
         p.force[i].setZero();
         p.torque[i].setZero();
+      }
+      if (!kLevelSet && batch_pairs_) {
+        SpherePairRowsBatched(block_begin, block_end, block_end, dt, &thread_worst_ratio,
+                              &thread_worst_pair);
+        continue;
       }
       for (int32_t i = block_begin; i < block_end; ++i) {
         for (int64_t pair = list_.row_begin(i); pair < list_.row_begin(i + 1); ++pair) {

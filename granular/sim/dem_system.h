@@ -34,6 +34,7 @@
 #include "absl/status/status.h"
 #include "granular/boundary/membrane.h"
 #include "granular/boundary/wall.h"
+#include "granular/contact/hooke_batch.h"
 #include "granular/contact/hooke_contact.h"
 #include "granular/contact/pair_parameters.h"
 #include "granular/geometry/level_set_shape.h"
@@ -46,6 +47,8 @@
 namespace granular {
 
 enum class IntegratorScheme { kVelocityVerlet, kCenteredDamped };
+
+enum class PairKernel { kAuto, kScalar, kSse2, kAvx2, kAvx512 };
 
 struct SystemSettings {
   int dimension = 3;
@@ -63,6 +66,10 @@ struct SystemSettings {
   int threads = 0;               // 0 = OpenMP default
   // LS-DEM contact rule (LS-LS pairs, LS-wall contacts); unused without LS bodies.
   LevelSetContactSettings level_set_contact;
+  // Sphere-pair kernel: the batch kernel at the widest instruction set the CPU runs, or a
+  // named one (falling back to the widest available), or the scalar kernel. All give the same
+  // bits (hooke_batch.h); the choice only changes speed.
+  PairKernel pair_kernel = PairKernel::kAuto;
 };
 
 // The shapes LS bodies refer to by Particles::shape; shared, never copied per particle.
@@ -164,6 +171,13 @@ class DemSystem {
   const std::vector<WallEntry>& walls() const { return walls_; }
   const ShapeTable& shapes() const { return shapes_; }
   bool has_level_set_bodies() const { return has_level_set_; }
+  // "scalar" or the batch kernel's instruction set ("sse2", "avx2", "avx512").
+  const char* pair_kernel_name() const;
+  // Switches the sphere-pair kernel (SystemSettings::pair_kernel); the results do not change.
+  void SetPairKernel(PairKernel kernel) {
+    settings_.pair_kernel = kernel;
+    ChoosePairKernel();
+  }
   // Angular momentum about the centres plus orbital momentum, free particles [kg m²/s].
   Eigen::Vector3d AngularMomentum() const;
   int64_t rebuild_count() const { return rebuild_count_; }
@@ -225,6 +239,13 @@ class DemSystem {
   // Contact of pair `pair` (first i, second j) when one of them is an LS body; scatters like the
   // sphere kernel. Returns the overlap / smaller radius for the guard.
   double LevelSetPair(int32_t i, int32_t j, int64_t pair, int32_t block_end, double dt);
+  // Sphere pairs of rows [row_begin, row_end) of the force block ending at block_end, through
+  // the batch kernel (sphere_pair_batch.cc); scatters exactly as the scalar row loop does and
+  // raises *worst_ratio / *worst_pair like it.
+  void SpherePairRowsBatched(int32_t row_begin, int32_t row_end, int32_t block_end, double dt,
+                             double* worst_ratio, int64_t* worst_pair);
+  // Chooses the sphere-pair kernel from the settings and the pair table (constructor).
+  void ChoosePairKernel();
   // Wall `w` against LS body i (`body` = BodyView(i), built once for all walls): adds to `force`
   // and `torque`.
   void LevelSetWall(int32_t i, const ContactBody& body, int w, double dt, Eigen::Vector3d* force,
@@ -251,6 +272,13 @@ class DemSystem {
   std::vector<LevelSetNodeCache> level_set_node_caches_;
   std::vector<LevelSetNodeCache> level_set_wall_node_caches_;  // per (particle, wall), likewise
   std::vector<std::vector<LevelSetContactRecord>> level_set_wall_records_;
+
+  // The batch kernel's coefficient rows, indexed like PairTable (a * materials + b), and
+  // whether sphere pairs go through it (no LS bodies, every pair's law expressible there).
+  std::vector<HookeBatchCoefficients> batch_coefficients_;
+  bool batch_pairs_ = false;
+  HookeBatchIsa batch_isa_ = HookeBatchIsa::kSse2;
+  bool vector_touching_ = false;  // FindTouchingPairs instead of the scalar touching test
 
   // Per-pair slots (see the determinism note above).
   std::vector<ContactHistory> pair_history_;

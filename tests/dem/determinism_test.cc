@@ -5,7 +5,9 @@
 // with 4 threads must be too. Exact comparison (==/memcmp): there is no tolerance to justify.
 #include <omp.h>
 
+#include <cstdio>
 #include <cstring>
+#include <string>
 #include <vector>
 
 #include "gtest/gtest.h"
@@ -21,7 +23,8 @@ struct Trajectory {
   int64_t contacts = 0;
 };
 
-Trajectory RunFallingPile(int threads) {
+Trajectory RunFallingPile(int threads, PairKernel kernel = PairKernel::kAuto,
+                          std::string* kernel_name = nullptr) {
   const double stiffness = 1000.0, restitution = 0.5;
   dem_test::PileSpec spec;
   spec.speed = 0.5;
@@ -45,11 +48,13 @@ Trajectory RunFallingPile(int threads) {
                        50.0;
   settings.neighbor_skin = 0.2e-3;
   settings.threads = threads;
+  settings.pair_kernel = kernel;
   std::vector<WallEntry> walls = {dem_test::PlaneWall(
       "floor", Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), 1, /*rolling_friction=*/true)};
   DemSystem system(settings, particles, walls, dem_test::UniformPairTable(2, params));
   // The setting must reach OpenMP, or the comparison below would compare 1 thread with itself.
   EXPECT_EQ(omp_get_max_threads(), threads);
+  if (kernel_name != nullptr) *kernel_name = system.pair_kernel_name();
   system.Initialize();
   Trajectory result;
   for (int s = 0; s < 2000; ++s) {
@@ -85,6 +90,24 @@ TEST(DeterminismTest, BitwiseIdenticalForOneTwoFourThreadsAndRepeats) {
   ExpectIdentical(one, two, "1 vs 2 threads");
   ExpectIdentical(one, four, "1 vs 4 threads");
   ExpectIdentical(four, four_again, "4 threads, repeated");
+}
+
+// The batch kernels (hooke_batch.h) promise the scalar kernel's bits on every instruction set;
+// each width this CPU runs must reproduce the scalar run exactly (one that it cannot run falls
+// back to the widest it can, which is then compared twice).
+TEST(DeterminismTest, EveryPairKernelGivesTheScalarKernelsBits) {
+  std::string name;
+  const Trajectory scalar = RunFallingPile(1, PairKernel::kScalar, &name);
+  EXPECT_EQ(name, "scalar");
+  const Trajectory sse2 = RunFallingPile(1, PairKernel::kSse2, &name);
+  EXPECT_EQ(name, "sse2");
+  ExpectIdentical(scalar, sse2, "scalar vs sse2 kernel");
+  const Trajectory avx2 = RunFallingPile(2, PairKernel::kAvx2, &name);
+  std::printf("PairKernel::kAvx2 ran as %s\n", name.c_str());
+  ExpectIdentical(scalar, avx2, "scalar vs avx2 kernel (2 threads)");
+  const Trajectory avx512 = RunFallingPile(1, PairKernel::kAvx512, &name);
+  std::printf("PairKernel::kAvx512 ran as %s\n", name.c_str());
+  ExpectIdentical(scalar, avx512, "scalar vs avx512 kernel");
 }
 
 }  // namespace

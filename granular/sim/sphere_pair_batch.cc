@@ -1,0 +1,255 @@
+// Sphere pairs through the batch contact kernel (hooke_batch.h). Three passes per chunk of
+// rows: find the touching pairs (the scalar loop's distance test, unchanged), evaluate them
+// several at a time, then scatter forces and torques in pair order, as the scalar row loop
+// does; nothing in the first two passes reads a force, so the sums are associated exactly as
+// before and the bits do not change.
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+#include "granular/sim/dem_system.h"
+
+namespace granular {
+namespace {
+
+// Rows per chunk: enough contacts to fill the lanes, few enough that the chunk's arrays stay
+// in the first-level cache.
+constexpr int32_t kRowsPerChunk = 64;
+
+struct PairBatchScratch {
+  std::vector<int32_t> first, second, coefficients;
+  std::vector<int64_t> pair;
+  std::vector<double> separation[3], distance_sq, force[3], torque_first[3], torque_second[3],
+      overlap_ratio;
+
+  void Reserve(size_t size) {
+    if (first.size() >= size) return;
+    for (auto* v : {&first, &second, &coefficients}) v->resize(size);
+    pair.resize(size);
+    for (int a = 0; a < 3; ++a) {
+      separation[a].resize(size);
+      force[a].resize(size);
+      torque_first[a].resize(size);
+      torque_second[a].resize(size);
+    }
+    distance_sq.resize(size);
+    overlap_ratio.resize(size);
+  }
+};
+
+bool Batchable(const PairParameters& params) {
+  const bool damping_known =
+      params.absolute_normal_damping >= 0.0 || params.restitution_damping_factor >= 0.0;
+  return damping_known && params.rolling_model != RollingModel::kConstantTorque;
+}
+
+HookeBatchCoefficients BatchCoefficients(const PairParameters& params) {
+  HookeBatchCoefficients c;
+  c.normal_stiffness = params.normal_stiffness;
+  c.tangential_stiffness = params.tangential_stiffness;
+  c.tangential_damping = params.tangential_damping;
+  c.sliding_friction = params.sliding_friction;
+  c.absolute_normal_damping = params.absolute_normal_damping;
+  c.restitution_damping_factor = params.restitution_damping_factor;
+  const bool rolling =
+      params.rolling_model == RollingModel::kEpsd2 && params.rolling_friction > 0.0;
+  c.rolling_friction = rolling ? params.rolling_friction : 0.0;
+  // Associated as RollingResistanceTorque's 2.25 k_n mu_r mu_r R* R*.
+  c.rolling_stiffness_factor =
+      rolling ? 2.25 * params.normal_stiffness * params.rolling_friction * params.rolling_friction
+              : 0.0;
+  return c;
+}
+
+}  // namespace
+
+void DemSystem::ChoosePairKernel() {
+  const int materials = pairs_.material_count();
+  batch_coefficients_.assign(static_cast<size_t>(materials) * materials, {});
+  bool batchable = !has_level_set_ && settings_.pair_kernel != PairKernel::kScalar;
+  for (int a = 0; a < materials; ++a) {
+    for (int b = 0; b < materials; ++b) {
+      const PairParameters& params = pairs_.Get(a, b);
+      batchable = batchable && Batchable(params);
+      batch_coefficients_[static_cast<size_t>(a) * materials + b] = BatchCoefficients(params);
+    }
+  }
+  batch_pairs_ = batchable;
+  HookeBatchIsa requested = HookeBatchIsa::kAuto;
+  if (settings_.pair_kernel == PairKernel::kSse2) requested = HookeBatchIsa::kSse2;
+  if (settings_.pair_kernel == PairKernel::kAvx2) requested = HookeBatchIsa::kAvx2;
+  if (settings_.pair_kernel == PairKernel::kAvx512) requested = HookeBatchIsa::kAvx512;
+  batch_isa_ = ResolveHookeBatchIsa(requested);
+  vector_touching_ = batch_pairs_ && batch_isa_ == HookeBatchIsa::kAvx512 &&
+                     VectorTouchingTestAvailable();
+}
+
+const char* DemSystem::pair_kernel_name() const {
+  return batch_pairs_ ? HookeBatchIsaName(batch_isa_) : "scalar";
+}
+
+void DemSystem::SpherePairRowsBatched(int32_t row_begin, int32_t row_end, int32_t block_end,
+                                      double dt, double* worst_ratio, int64_t* worst_pair) {
+  thread_local PairBatchScratch scratch;
+  Particles& p = particles_;
+  const int materials = pairs_.material_count();
+  HookeBatchParticles particles;
+  particles.velocity = p.velocity.data()->data();
+  particles.angular_velocity = p.angular_velocity.data()->data();
+  particles.radius = p.radius.data();
+  particles.inverse_mass = p.inverse_mass.data();
+  static_assert(sizeof(ContactHistory) == 6 * sizeof(double),
+                "the batch kernel reads ContactHistory as 6 doubles");
+  double* histories = pair_history_.data()->tangential_displacement.data();
+
+  for (int32_t chunk_begin = row_begin; chunk_begin < row_end; chunk_begin += kRowsPerChunk) {
+    const int32_t chunk_end = std::min(row_end, chunk_begin + kRowsPerChunk);
+    // Every listed pair is written once (branch-free below), then the padding.
+    scratch.Reserve(static_cast<size_t>(list_.row_begin(chunk_end) -
+                                        list_.row_begin(chunk_begin)) +
+                    kHookeBatchPadding);
+    // Raw pointers: the touching flags are bytes, and a byte store may alias any vector's
+    // members, which would make the compiler reload every std::vector's data pointer.
+    const Eigen::Vector3d* __restrict position = p.position.data();
+    const double* __restrict radius = p.radius.data();
+    const int32_t* __restrict material = p.material.data();
+    uint8_t* __restrict touching = pair_touching_.data();
+    int32_t* __restrict out_first = scratch.first.data();
+    int32_t* __restrict out_second = scratch.second.data();
+    int64_t* __restrict out_pair = scratch.pair.data();
+    int32_t* __restrict out_coefficients = scratch.coefficients.data();
+    double* __restrict out_x = scratch.separation[0].data();
+    double* __restrict out_y = scratch.separation[1].data();
+    double* __restrict out_z = scratch.separation[2].data();
+    double* __restrict out_distance_sq = scratch.distance_sq.data();
+    int32_t count = 0;
+    if (vector_touching_) {
+      PairListView view;
+      view.first = list_.first_data();
+      view.second = list_.second_data();
+      view.shift_index = list_.shift_index_data();
+      view.shifts = list_.shifts_data();
+      view.position = p.position.data()->data();
+      view.radius = p.radius.data();
+      view.material = p.material.data();
+      view.material_count = materials;
+      view.touching = touching;
+      view.histories = histories;
+      TouchingPairs found;
+      found.first = out_first;
+      found.second = out_second;
+      found.pair = out_pair;
+      found.coefficients = out_coefficients;
+      found.separation[0] = out_x;
+      found.separation[1] = out_y;
+      found.separation[2] = out_z;
+      found.distance_sq = out_distance_sq;
+      count = FindTouchingPairs(view, list_.row_begin(chunk_begin), list_.row_begin(chunk_end),
+                                found, 0);
+    }
+    for (int32_t i = chunk_begin; !vector_touching_ && i < chunk_end; ++i) {
+      const int32_t row_coefficients = material[i] * materials;
+      const Eigen::Vector3d position_i = position[i];
+      const double radius_i = radius[i];
+      const int64_t row_end_pair = list_.row_begin(i + 1);
+      for (int64_t pair = list_.row_begin(i); pair < row_end_pair; ++pair) {
+        const int32_t j = list_.second(pair);
+        const Eigen::Vector3d separation = position_i - position[j] - list_.shift(pair);
+        const double contact_distance = radius_i + radius[j];
+        const double distance_sq = separation.squaredNorm();
+        // Branch-free: about half the listed pairs touch, in no pattern a predictor can learn,
+        // so every pair is written at the end of the list and only touching ones are kept.
+        const bool now_touching = !(distance_sq >= contact_distance * contact_distance);
+        if (touching[pair] && !now_touching) pair_history_[pair] = ContactHistory{};
+        touching[pair] = now_touching;
+        out_first[count] = i;
+        out_second[count] = j;
+        out_pair[count] = pair;
+        out_coefficients[count] = row_coefficients + material[j];
+        out_x[count] = separation.x();
+        out_y[count] = separation.y();
+        out_z[count] = separation.z();
+        out_distance_sq[count] = distance_sq;
+        count += now_touching;
+      }
+    }
+    if (count == 0) continue;
+    // Padding lanes repeat the last contact: valid indices, results never read.
+    for (int32_t k = count; k < count + kHookeBatchPadding; ++k) {
+      scratch.first[k] = scratch.first[count - 1];
+      scratch.second[k] = scratch.second[count - 1];
+      scratch.pair[k] = scratch.pair[count - 1];
+      scratch.coefficients[k] = scratch.coefficients[count - 1];
+      for (int a = 0; a < 3; ++a) scratch.separation[a][k] = scratch.separation[a][count - 1];
+      scratch.distance_sq[k] = scratch.distance_sq[count - 1];
+    }
+
+    HookeBatchContacts contacts;
+    contacts.count = count;
+    contacts.first = scratch.first.data();
+    contacts.second = scratch.second.data();
+    contacts.pair = scratch.pair.data();
+    contacts.coefficients = scratch.coefficients.data();
+    for (int a = 0; a < 3; ++a) {
+      contacts.separation[a] = scratch.separation[a].data();
+      contacts.force[a] = scratch.force[a].data();
+      contacts.torque_first[a] = scratch.torque_first[a].data();
+      contacts.torque_second[a] = scratch.torque_second[a].data();
+    }
+    contacts.distance_sq = scratch.distance_sq.data();
+    contacts.overlap_ratio = scratch.overlap_ratio.data();
+    HookeBatch(batch_isa_, batch_coefficients_.data(), particles, histories, dt, contacts);
+
+    // Rows are contiguous in the chunk, so row i's own sums stay in registers.
+    Eigen::Vector3d* __restrict force_sum = p.force.data();
+    Eigen::Vector3d* __restrict torque_sum = p.torque.data();
+    Eigen::Vector3d* __restrict pair_force = pair_force_.data();
+    Eigen::Vector3d* __restrict pair_torque_second = pair_torque_second_.data();
+    const double* __restrict fx = scratch.force[0].data();
+    const double* __restrict fy = scratch.force[1].data();
+    const double* __restrict fz = scratch.force[2].data();
+    const double* __restrict tix = scratch.torque_first[0].data();
+    const double* __restrict tiy = scratch.torque_first[1].data();
+    const double* __restrict tiz = scratch.torque_first[2].data();
+    const double* __restrict tjx = scratch.torque_second[0].data();
+    const double* __restrict tjy = scratch.torque_second[1].data();
+    const double* __restrict tjz = scratch.torque_second[2].data();
+    const double* __restrict ratios = scratch.overlap_ratio.data();
+    double thread_worst = *worst_ratio;
+    int64_t thread_worst_pair = *worst_pair;
+    int32_t k = 0;
+    while (k < count) {
+      const int32_t i = out_first[k];
+      Eigen::Vector3d force_i = force_sum[i];
+      Eigen::Vector3d torque_i = torque_sum[i];
+      for (; k < count && out_first[k] == i; ++k) {
+        const int64_t pair = out_pair[k];
+        const int32_t j = out_second[k];
+        const Eigen::Vector3d force(fx[k], fy[k], fz[k]);
+        pair_force[pair] = force;
+        force_i += force;
+        torque_i += Eigen::Vector3d(tix[k], tiy[k], tiz[k]);
+        const Eigen::Vector3d torque_j(tjx[k], tjy[k], tjz[k]);
+        if (j == i) {  // a periodic self-image (not touching in a valid box; kept exact)
+          force_i -= force;
+          torque_i += torque_j;
+        } else if (j < block_end) {
+          force_sum[j] -= force;
+          torque_sum[j] += torque_j;
+        } else {
+          pair_torque_second[pair] = torque_j;
+        }
+        if (ratios[k] > thread_worst) {
+          thread_worst = ratios[k];
+          thread_worst_pair = pair;
+        }
+      }
+      force_sum[i] = force_i;
+      torque_sum[i] = torque_i;
+    }
+    *worst_ratio = thread_worst;
+    *worst_pair = thread_worst_pair;
+  }
+}
+
+}  // namespace granular
