@@ -33,9 +33,46 @@ bool VectorTouchingTestAvailable() {
          __builtin_cpu_supports("bmi2");
 }
 
+int32_t FindTouchingPairsScalar(const PairListView& list, int64_t pair_begin, int64_t pair_end,
+                                const TouchingPairs& out, int32_t count) {
+  for (int64_t pair = pair_begin; pair < pair_end; ++pair) {
+    const int32_t i = list.first[pair];
+    const int32_t j = list.second[pair];
+    const double* shift = list.shifts + 3 * list.shift_index[pair];
+    const double* position_i = list.position + 3 * static_cast<int64_t>(i);
+    const double* position_j = list.position + 3 * static_cast<int64_t>(j);
+    // Eigen's p_i - p_j - shift and squaredNorm, term by term.
+    const double x = (position_i[0] - position_j[0]) - shift[0];
+    const double y = (position_i[1] - position_j[1]) - shift[1];
+    const double z = (position_i[2] - position_j[2]) - shift[2];
+    const double contact_distance = list.radius[i] + list.radius[j];
+    const double distance_sq = (x * x + y * y) + z * z;
+    // Branch-free: about half the listed pairs touch, in no pattern a predictor can learn, so
+    // every pair is written at the end of the output and only touching ones are kept. A NaN
+    // distance counts as touching, as in the scalar pair loop (the guard then reports it).
+    const bool touching = !(distance_sq >= contact_distance * contact_distance);
+    if (list.touching[pair] && !touching) {
+      for (int c = 0; c < 6; ++c) list.histories[6 * pair + c] = 0.0;
+    }
+    list.touching[pair] = touching;
+    out.first[count] = i;
+    out.second[count] = j;
+    out.pair[count] = pair;
+    out.coefficients[count] = list.material[i] * list.material_count + list.material[j];
+    out.separation[0][count] = x;
+    out.separation[1][count] = y;
+    out.separation[2][count] = z;
+    out.distance_sq[count] = distance_sq;
+    count += touching;
+  }
+  return count;
+}
+
 int32_t FindTouchingPairs(const PairListView& list, int64_t pair_begin, int64_t pair_end,
                           const TouchingPairs& out, int32_t count) {
-  return FindTouchingPairsAvx512(list, pair_begin, pair_end, out, count);
+  static const bool vectorised = VectorTouchingTestAvailable();
+  return vectorised ? FindTouchingPairsAvx512(list, pair_begin, pair_end, out, count)
+                    : FindTouchingPairsScalar(list, pair_begin, pair_end, out, count);
 }
 
 HookeBatchIsa ResolveHookeBatchIsa(HookeBatchIsa requested) {

@@ -84,15 +84,17 @@ struct TouchingPairs {
   double* distance_sq = nullptr;
 };
 
-// True if FindTouchingPairs runs vectorised on this CPU (AVX-512 F/VL with BMI2); the scalar
-// pair loop does the same work otherwise.
+// True if FindTouchingPairs runs vectorised on this CPU (AVX-512 F/VL with BMI2).
 bool VectorTouchingTestAvailable();
-// Tests list pairs [pair_begin, pair_end): |p_i - p_j - shift|^2 < (r_i + r_j)^2, exactly as
-// the scalar loop (same operations, same order). Sets `touching`, clears the history of a pair
+// Tests list pairs [pair_begin, pair_end): |p_i - p_j - shift|^2 < (r_i + r_j)^2 with the
+// scalar pair loop's operations in its order. Sets `touching`, clears the history of a pair
 // that stopped touching, appends each touching pair to `out` at index count, count + 1, ...
-// (out must hold pair_end - pair_begin more entries) and returns the new count.
+// (out must hold pair_end - pair_begin + kHookeBatchPadding more entries) and returns the new
+// count. Vectorised where VectorTouchingTestAvailable(), else FindTouchingPairsScalar.
 int32_t FindTouchingPairs(const PairListView& list, int64_t pair_begin, int64_t pair_end,
                           const TouchingPairs& out, int32_t count);
+int32_t FindTouchingPairsScalar(const PairListView& list, int64_t pair_begin, int64_t pair_end,
+                                const TouchingPairs& out, int32_t count);
 
 enum class HookeBatchIsa { kAuto, kSse2, kAvx2, kAvx512 };
 

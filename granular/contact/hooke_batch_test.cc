@@ -247,11 +247,12 @@ TEST(HookeBatchTest, TheCasesTakeEveryBranch) {
   EXPECT_GT(rescaled, 50);
 }
 
-TEST(HookeBatchTest, VectorTouchingTestMatchesTheScalarPairLoop) {
-  if (!VectorTouchingTestAvailable()) {
-    std::printf("no AVX-512 F/VL + BMI2 here: the vectorised touching test is not used\n");
-    return;
-  }
+using TouchingTest = int32_t (*)(const PairListView&, int64_t, int64_t, const TouchingPairs&,
+                                 int32_t);
+
+// The touching test (scalar, and dispatched: vectorised where the CPU runs AVX-512) against the
+// pair loop's Eigen expressions.
+void ExpectTouchingTestMatchesThePairLoop(TouchingTest test) {
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const int particles = 400;
@@ -315,7 +316,7 @@ TEST(HookeBatchTest, VectorTouchingTestMatchesTheScalarPairLoop) {
   int32_t count = 0;
   for (int64_t begin = 0; begin < pairs;) {
     const int64_t end = std::min<int64_t>(pairs, begin + 1 + static_cast<int64_t>(rng() % 20));
-    count = FindTouchingPairs(view, begin, end, out, count);
+    count = test(view, begin, end, out, count);
     begin = end;
   }
 
@@ -351,6 +352,15 @@ TEST(HookeBatchTest, VectorTouchingTestMatchesTheScalarPairLoop) {
   EXPECT_GT(ended, 50);
   EXPECT_EQ(vector_touching, scalar_touching);
   EXPECT_EQ(vector_histories, scalar_histories);
+}
+
+TEST(HookeBatchTest, ScalarTouchingTestMatchesThePairLoop) {
+  ExpectTouchingTestMatchesThePairLoop(&FindTouchingPairsScalar);
+}
+
+TEST(HookeBatchTest, DispatchedTouchingTestMatchesThePairLoop) {
+  std::printf("vectorised touching test: %s\n", VectorTouchingTestAvailable() ? "yes" : "no");
+  ExpectTouchingTestMatchesThePairLoop(&FindTouchingPairs);
 }
 
 }  // namespace

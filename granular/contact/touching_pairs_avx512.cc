@@ -9,35 +9,6 @@
 namespace granular {
 namespace {
 
-// One pair, scalar, for the tail: the same operations as the vector loop and the pair loop.
-[[gnu::always_inline]] inline int32_t TestOnePair(const PairListView& list, int64_t pair,
-                                                 const TouchingPairs& out, int32_t count) {
-  const int32_t i = list.first[pair];
-  const int32_t j = list.second[pair];
-  const double* shift = list.shifts + 3 * list.shift_index[pair];
-  const double* position_i = list.position + 3 * static_cast<int64_t>(i);
-  const double* position_j = list.position + 3 * static_cast<int64_t>(j);
-  const double x = (position_i[0] - position_j[0]) - shift[0];
-  const double y = (position_i[1] - position_j[1]) - shift[1];
-  const double z = (position_i[2] - position_j[2]) - shift[2];
-  const double contact_distance = list.radius[i] + list.radius[j];
-  const double distance_sq = (x * x + y * y) + z * z;
-  const bool touching = !(distance_sq >= contact_distance * contact_distance);
-  if (list.touching[pair] && !touching) {
-    for (int c = 0; c < 6; ++c) list.histories[6 * pair + c] = 0.0;
-  }
-  list.touching[pair] = touching;
-  out.first[count] = i;
-  out.second[count] = j;
-  out.pair[count] = pair;
-  out.coefficients[count] = list.material[i] * list.material_count + list.material[j];
-  out.separation[0][count] = x;
-  out.separation[1][count] = y;
-  out.separation[2][count] = z;
-  out.distance_sq[count] = distance_sq;
-  return count + touching;
-}
-
 [[gnu::always_inline]] inline __m256i Times3(__m256i v) {
   return _mm256_add_epi32(_mm256_add_epi32(v, v), v);
 }
@@ -114,8 +85,8 @@ int32_t FindTouchingPairsAvx512(const PairListView& list, int64_t pair_begin, in
     _mm512_storeu_pd(out.distance_sq + count, _mm512_maskz_compress_pd(touching, distance_sq));
     count += __builtin_popcount(touching);
   }
-  for (; pair < pair_end; ++pair) count = TestOnePair(list, pair, out, count);
-  return count;
+  // The tail through the scalar test (hooke_batch.cc, built for the baseline instruction set).
+  return FindTouchingPairsScalar(list, pair, pair_end, out, count);
 }
 
 }  // namespace granular

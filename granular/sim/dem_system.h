@@ -278,7 +278,6 @@ class DemSystem {
   std::vector<HookeBatchCoefficients> batch_coefficients_;
   bool batch_pairs_ = false;
   HookeBatchIsa batch_isa_ = HookeBatchIsa::kSse2;
-  bool vector_touching_ = false;  // FindTouchingPairs instead of the scalar touching test
 
   // Per-pair slots (see the determinism note above).
   std::vector<ContactHistory> pair_history_;

@@ -80,8 +80,6 @@ void DemSystem::ChoosePairKernel() {
   if (settings_.pair_kernel == PairKernel::kAvx2) requested = HookeBatchIsa::kAvx2;
   if (settings_.pair_kernel == PairKernel::kAvx512) requested = HookeBatchIsa::kAvx512;
   batch_isa_ = ResolveHookeBatchIsa(requested);
-  vector_touching_ = batch_pairs_ && batch_isa_ == HookeBatchIsa::kAvx512 &&
-                     VectorTouchingTestAvailable();
 }
 
 const char* DemSystem::pair_kernel_name() const {
@@ -104,75 +102,33 @@ void DemSystem::SpherePairRowsBatched(int32_t row_begin, int32_t row_end, int32_
 
   for (int32_t chunk_begin = row_begin; chunk_begin < row_end; chunk_begin += kRowsPerChunk) {
     const int32_t chunk_end = std::min(row_end, chunk_begin + kRowsPerChunk);
-    // Every listed pair is written once (branch-free below), then the padding.
+    // The touching test writes every listed pair once (branch-free), then the padding.
     scratch.Reserve(static_cast<size_t>(list_.row_begin(chunk_end) -
                                         list_.row_begin(chunk_begin)) +
                     kHookeBatchPadding);
-    // Raw pointers: the touching flags are bytes, and a byte store may alias any vector's
-    // members, which would make the compiler reload every std::vector's data pointer.
-    const Eigen::Vector3d* __restrict position = p.position.data();
-    const double* __restrict radius = p.radius.data();
-    const int32_t* __restrict material = p.material.data();
-    uint8_t* __restrict touching = pair_touching_.data();
-    int32_t* __restrict out_first = scratch.first.data();
-    int32_t* __restrict out_second = scratch.second.data();
-    int64_t* __restrict out_pair = scratch.pair.data();
-    int32_t* __restrict out_coefficients = scratch.coefficients.data();
-    double* __restrict out_x = scratch.separation[0].data();
-    double* __restrict out_y = scratch.separation[1].data();
-    double* __restrict out_z = scratch.separation[2].data();
-    double* __restrict out_distance_sq = scratch.distance_sq.data();
-    int32_t count = 0;
-    if (vector_touching_) {
-      PairListView view;
-      view.first = list_.first_data();
-      view.second = list_.second_data();
-      view.shift_index = list_.shift_index_data();
-      view.shifts = list_.shifts_data();
-      view.position = p.position.data()->data();
-      view.radius = p.radius.data();
-      view.material = p.material.data();
-      view.material_count = materials;
-      view.touching = touching;
-      view.histories = histories;
-      TouchingPairs found;
-      found.first = out_first;
-      found.second = out_second;
-      found.pair = out_pair;
-      found.coefficients = out_coefficients;
-      found.separation[0] = out_x;
-      found.separation[1] = out_y;
-      found.separation[2] = out_z;
-      found.distance_sq = out_distance_sq;
-      count = FindTouchingPairs(view, list_.row_begin(chunk_begin), list_.row_begin(chunk_end),
-                                found, 0);
-    }
-    for (int32_t i = chunk_begin; !vector_touching_ && i < chunk_end; ++i) {
-      const int32_t row_coefficients = material[i] * materials;
-      const Eigen::Vector3d position_i = position[i];
-      const double radius_i = radius[i];
-      const int64_t row_end_pair = list_.row_begin(i + 1);
-      for (int64_t pair = list_.row_begin(i); pair < row_end_pair; ++pair) {
-        const int32_t j = list_.second(pair);
-        const Eigen::Vector3d separation = position_i - position[j] - list_.shift(pair);
-        const double contact_distance = radius_i + radius[j];
-        const double distance_sq = separation.squaredNorm();
-        // Branch-free: about half the listed pairs touch, in no pattern a predictor can learn,
-        // so every pair is written at the end of the list and only touching ones are kept.
-        const bool now_touching = !(distance_sq >= contact_distance * contact_distance);
-        if (touching[pair] && !now_touching) pair_history_[pair] = ContactHistory{};
-        touching[pair] = now_touching;
-        out_first[count] = i;
-        out_second[count] = j;
-        out_pair[count] = pair;
-        out_coefficients[count] = row_coefficients + material[j];
-        out_x[count] = separation.x();
-        out_y[count] = separation.y();
-        out_z[count] = separation.z();
-        out_distance_sq[count] = distance_sq;
-        count += now_touching;
-      }
-    }
+    int32_t* out_first = scratch.first.data();
+    int32_t* out_second = scratch.second.data();
+    int64_t* out_pair = scratch.pair.data();
+    PairListView view;
+    view.first = list_.first_data();
+    view.second = list_.second_data();
+    view.shift_index = list_.shift_index_data();
+    view.shifts = list_.shifts_data();
+    view.position = p.position.data()->data();
+    view.radius = p.radius.data();
+    view.material = p.material.data();
+    view.material_count = materials;
+    view.touching = pair_touching_.data();
+    view.histories = histories;
+    TouchingPairs found;
+    found.first = out_first;
+    found.second = out_second;
+    found.pair = out_pair;
+    found.coefficients = scratch.coefficients.data();
+    for (int a = 0; a < 3; ++a) found.separation[a] = scratch.separation[a].data();
+    found.distance_sq = scratch.distance_sq.data();
+    const int32_t count = FindTouchingPairs(view, list_.row_begin(chunk_begin),
+                                            list_.row_begin(chunk_end), found, 0);
     if (count == 0) continue;
     // Padding lanes repeat the last contact: valid indices, results never read.
     for (int32_t k = count; k < count + kHookeBatchPadding; ++k) {
