@@ -108,6 +108,7 @@ cc_library(
     srcs = ["hooke_batch.cc"],
     hdrs = ["hooke_batch.h"],
     deps = [
+        ":pair_parameters",
         ":hooke_batch_avx2",
         ":hooke_batch_avx512",
         ":hooke_batch_sse2",

@@ -1,5 +1,7 @@
 #include "granular/contact/hooke_batch.h"
 
+#include "granular/contact/pair_parameters.h"
+
 namespace granular {
 
 // Defined in hooke_batch_{sse2,avx2,avx512}.cc, each built for its instruction set.
@@ -73,6 +75,30 @@ int32_t FindTouchingPairs(const PairListView& list, int64_t pair_begin, int64_t 
   static const bool vectorised = VectorTouchingTestAvailable();
   return vectorised ? FindTouchingPairsAvx512(list, pair_begin, pair_end, out, count)
                     : FindTouchingPairsScalar(list, pair_begin, pair_end, out, count);
+}
+
+HookeBatchCoefficients ToHookeBatchCoefficients(const PairParameters& params) {
+  HookeBatchCoefficients c;
+  c.normal_stiffness = params.normal_stiffness;
+  c.tangential_stiffness = params.tangential_stiffness;
+  c.tangential_damping = params.tangential_damping;
+  c.sliding_friction = params.sliding_friction;
+  c.absolute_normal_damping = params.absolute_normal_damping;
+  c.restitution_damping_factor = params.restitution_damping_factor;
+  const bool rolling =
+      params.rolling_model == RollingModel::kEpsd2 && params.rolling_friction > 0.0;
+  c.rolling_friction = rolling ? params.rolling_friction : 0.0;
+  // Associated as RollingResistanceTorque's 2.25 k_n mu_r mu_r R* R*.
+  c.rolling_stiffness_factor =
+      rolling ? 2.25 * params.normal_stiffness * params.rolling_friction * params.rolling_friction
+              : 0.0;
+  return c;
+}
+
+bool HookeBatchSupports(const PairParameters& params) {
+  const bool damping_known =
+      params.absolute_normal_damping >= 0.0 || params.restitution_damping_factor >= 0.0;
+  return damping_known && params.rolling_model != RollingModel::kConstantTorque;
 }
 
 HookeBatchIsa ResolveHookeBatchIsa(HookeBatchIsa requested) {

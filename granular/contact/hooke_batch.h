@@ -17,6 +17,8 @@
 
 namespace granular {
 
+struct PairParameters;
+
 // One material pair's coefficients, as the batch kernel reads them (from PairParameters).
 struct HookeBatchCoefficients {
   double normal_stiffness = 0.0;            // k_n [N/m]
@@ -28,6 +30,11 @@ struct HookeBatchCoefficients {
   double rolling_friction = 0.0;            // mu_r; 0 = no rolling torque (model none)
   double rolling_stiffness_factor = 0.0;    // 2.25 k_n mu_r^2, so k_r = factor R*^2
 };
+
+// The batch row of a pair's law, and whether the batch kernel can evaluate it at all (epsd2 or
+// no rolling resistance; damping absolute or from a cached restitution factor).
+HookeBatchCoefficients ToHookeBatchCoefficients(const PairParameters& params);
+bool HookeBatchSupports(const PairParameters& params);
 
 // Per-particle arrays (Eigen::Vector3d arrays are 3 contiguous doubles per particle).
 struct HookeBatchParticles {

@@ -33,21 +33,6 @@ struct Case {
   std::vector<ContactHistory> histories;  // per pair slot
 };
 
-HookeBatchCoefficients ToBatch(const PairParameters& p) {
-  HookeBatchCoefficients c;
-  c.normal_stiffness = p.normal_stiffness;
-  c.tangential_stiffness = p.tangential_stiffness;
-  c.tangential_damping = p.tangential_damping;
-  c.sliding_friction = p.sliding_friction;
-  c.absolute_normal_damping = p.absolute_normal_damping;
-  c.restitution_damping_factor = p.restitution_damping_factor;
-  const bool rolling = p.rolling_model == RollingModel::kEpsd2 && p.rolling_friction > 0.0;
-  c.rolling_friction = rolling ? p.rolling_friction : 0.0;
-  c.rolling_stiffness_factor =
-      rolling ? 2.25 * p.normal_stiffness * p.rolling_friction * p.rolling_friction : 0.0;
-  return c;
-}
-
 Case MakeCase(int contacts, uint32_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> unit(-1.0, 1.0), positive(0.0, 1.0);
@@ -66,7 +51,7 @@ Case MakeCase(int contacts, uint32_t seed) {
   PairParameters d = a;  // rolling model on but mu_r = 0: no torque, history kept
   d.rolling_friction = 0.0;
   c.rows = {a.WithCachedDamping(), b.WithCachedDamping(), d.WithCachedDamping()};
-  for (const PairParameters& p : c.rows) c.coefficients.push_back(ToBatch(p));
+  for (const PairParameters& p : c.rows) c.coefficients.push_back(ToHookeBatchCoefficients(p));
 
   const int particles = 2 * contacts;
   for (int k = 0; k < particles; ++k) {

@@ -37,30 +37,6 @@ struct PairBatchScratch {
   }
 };
 
-bool Batchable(const PairParameters& params) {
-  const bool damping_known =
-      params.absolute_normal_damping >= 0.0 || params.restitution_damping_factor >= 0.0;
-  return damping_known && params.rolling_model != RollingModel::kConstantTorque;
-}
-
-HookeBatchCoefficients BatchCoefficients(const PairParameters& params) {
-  HookeBatchCoefficients c;
-  c.normal_stiffness = params.normal_stiffness;
-  c.tangential_stiffness = params.tangential_stiffness;
-  c.tangential_damping = params.tangential_damping;
-  c.sliding_friction = params.sliding_friction;
-  c.absolute_normal_damping = params.absolute_normal_damping;
-  c.restitution_damping_factor = params.restitution_damping_factor;
-  const bool rolling =
-      params.rolling_model == RollingModel::kEpsd2 && params.rolling_friction > 0.0;
-  c.rolling_friction = rolling ? params.rolling_friction : 0.0;
-  // Associated as RollingResistanceTorque's 2.25 k_n mu_r mu_r R* R*.
-  c.rolling_stiffness_factor =
-      rolling ? 2.25 * params.normal_stiffness * params.rolling_friction * params.rolling_friction
-              : 0.0;
-  return c;
-}
-
 }  // namespace
 
 void DemSystem::ChoosePairKernel() {
@@ -70,8 +46,8 @@ void DemSystem::ChoosePairKernel() {
   for (int a = 0; a < materials; ++a) {
     for (int b = 0; b < materials; ++b) {
       const PairParameters& params = pairs_.Get(a, b);
-      batchable = batchable && Batchable(params);
-      batch_coefficients_[static_cast<size_t>(a) * materials + b] = BatchCoefficients(params);
+      batchable = batchable && HookeBatchSupports(params);
+      batch_coefficients_[static_cast<size_t>(a) * materials + b] = ToHookeBatchCoefficients(params);
     }
   }
   batch_pairs_ = batchable;
