@@ -60,10 +60,35 @@ cc_test(
 )
 
 cc_library(
+    name = "drum_front_observables",
+    srcs = ["drum_front_observables.cc"],
+    hdrs = ["drum_front_observables.h"],
+    deps = [
+        "//granular/sim:study_runner",
+        "//proto:granular_cc_proto",
+        "//studies/appC_calibration:drum_calibration_observables",
+        "@system_libs//:absl",
+    ],
+)
+
+cc_test(
+    name = "drum_front_observables_test",
+    size = "small",
+    srcs = ["drum_front_observables_test.cc"],
+    deps = [
+        ":drum_front_observables",
+        "//granular/common:constants",
+        "@system_libs//:gtest_main",
+        "@system_libs//:protobuf",
+    ],
+)
+
+cc_library(
     name = "extractors",
     srcs = ["extractors.cc"],
     hdrs = ["extractors.h"],
     deps = [
+        ":drum_front_observables",
         ":slab_profile_observables",
         "//granular/sim:study_runner",
         "//proto:granular_cc_proto",

@@ -20,6 +20,7 @@
 
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
@@ -56,7 +57,7 @@ struct Recipe {
   uint64_t draw_seed;
 };
 
-// Effects whose prior ranges the two geometries can resolve (README: which are not).
+// Effects whose prior ranges the three geometries can resolve (README: which are not).
 constexpr Recipe kRecipes[] = {
     {"slab_a", "studies/sim2real/models/slab_collapse.pbtxt", "rolling_resistance", 11},
     {"slab_b", "studies/sim2real/models/slab_collapse.pbtxt", "side_wall_friction", 12},
@@ -68,6 +69,9 @@ constexpr Recipe kRecipes[] = {
     {"heap_c", "studies/sim2real/models/heap.pbtxt", "rolling_resistance", 23},
     {"heap_d", "studies/sim2real/models/heap.pbtxt", "base_friction_and_damping", 24},
     {"heap_e", "studies/sim2real/models/heap.pbtxt", "particle_friction", 25},
+    {"drum_a", "studies/sim2real/models/drum.pbtxt", "side_wall_friction", 31},
+    {"drum_b", "studies/sim2real/models/drum.pbtxt", "rolling_resistance", 32},
+    {"drum_c", "studies/sim2real/models/drum.pbtxt", "", 33},
 };
 
 void MakeDirectory(const std::string& path) { mkdir(path.c_str(), 0755); }
@@ -77,17 +81,28 @@ std::string Workspace() {
   return w ? w : ".";
 }
 
-// Measured rows of a model: per condition five scalars and the profile h(s) every 3 mm (the
-// ±d̄ windows of neighbouring points do not share a bin) from s = 2 mm out to 2 d̄ inside the
-// condition's mean baseline run-out `runout[label]` (the pile an experimenter photographs; beyond
-// the toe the baseline is bare floor with no seed scatter, and a single stray grain there is not
-// a profile measurement). The last condition is the validation split, the others calibration (a
-// model with two conditions calibrates on the first). Without `runout` (the first pass, which
-// only needs the scalars) no profile rows.
+// Measured rows of a model, by its extractor. The last condition is the validation split, the
+// others calibration (a model with two conditions calibrates on the first).
+//
+// slab_profile: per condition five scalars and the profile h(s) every 3 mm (the ±d̄ windows of
+// neighbouring points do not share a bin) from s = 2 mm out to 2 d̄ inside the condition's mean
+// baseline run-out `runout[label]` (the pile an experimenter photographs; beyond the toe the
+// baseline is bare floor with no seed scatter, and a single stray grain there is not a profile
+// measurement). Without `runout` (the first pass, which only needs the scalars) no profile rows.
+//
+// drum_front: per condition θ_d and v_yw(z) every 2 d̄ from the axis (z = 0) to 10 d̄ deep: the
+// calibration's bands are 2 d̄ deep, so rows 2 d̄ apart share no grain; the baseline's flowing
+// layer decays with λ_w ≈ 1.5 d̄, so 10 d̄ reaches the bed turning with the drum (v_yw ~ 1e-4
+// of the surface speed's 0.07 m/s), where a creeping layer (rolling resistance, wall friction)
+// would show. The surface lies ~0.5 d̄ above the axis in every baseline run, so no band is empty.
 constexpr double kProfileStep = 0.003;
 constexpr double kProfileFirst = 0.002;
 constexpr double kProfileInsideRunoutInDiameters = 2.0;
 constexpr double kMeanDiameter = 1.125e-3;  // d̄ of every blind model's configs
+constexpr int kDrumVelocityRows = 6;        // z = 0, 2, ..., 10 d̄
+constexpr double kDrumVelocityStepInDiameters = 2.0;
+
+bool IsDrum(const Model& model) { return model.spec.extractor() == "drum_front"; }
 
 std::vector<Measurement> Layout(const Model& model, const std::map<std::string, double>& runout) {
   std::vector<Measurement> rows;
@@ -95,6 +110,23 @@ std::vector<Measurement> Layout(const Model& model, const std::map<std::string, 
   int index = 0;
   for (const auto& c : model.spec.conditions()) {
     const Split split = index++ < conditions - 1 ? Split::kCalibration : Split::kValidation;
+    if (IsDrum(model)) {
+      Measurement angle;
+      angle.observable = "theta_d_deg";
+      angle.condition = c.label();
+      angle.split = split;
+      rows.push_back(angle);
+      for (int k = 0; k < kDrumVelocityRows; ++k) {
+        Measurement m;
+        m.observable = "front_velocity_m_per_s";
+        m.condition = c.label();
+        m.has_coordinate = true;
+        m.coordinate = k * kDrumVelocityStepInDiameters * kMeanDiameter;
+        m.split = split;
+        rows.push_back(m);
+      }
+      continue;
+    }
     for (const char* name : {"angle_of_repose_deg", "pile_height_m", "runout_m",
                              "center_of_mass_height_m", "center_of_mass_distance_m"}) {
       Measurement m;
@@ -119,6 +151,16 @@ std::vector<Measurement> Layout(const Model& model, const std::map<std::string, 
   return rows;
 }
 
+// Smallest seed sd a row's uncertainty is built on, for rows with no seed scatter (the bare
+// floor beyond a pile's toe, the bed turning rigidly with a drum): an instrument's resolution.
+// Angles 0.05°; lengths 0.02 d̄; velocities 1e-3 sqrt(g d̄) ≈ 1e-4 m/s (a camera resolving
+// 0.02 d̄ between frames 0.2 s apart).
+double SigmaFloor(const std::string& observable) {
+  if (absl::EndsWith(observable, "_deg")) return 0.05;
+  if (absl::EndsWith(observable, "_m_per_s")) return 1e-3 * std::sqrt(9.81 * kMeanDiameter);
+  return kSigmaFloorInDiameters * kMeanDiameter;
+}
+
 absl::StatusOr<std::vector<std::vector<double>>> RunAll(Simulator& sim,
                                                         const std::vector<Measurement>& rows,
                                                         const EffectSetting& setting,
@@ -138,18 +180,24 @@ absl::StatusOr<std::vector<std::vector<double>>> RunAll(Simulator& sim,
   return out;
 }
 
-std::string Sidecar(const std::string& name, const std::string& model) {
-  return absl::StrCat(
+std::string Sidecar(const std::string& name, const std::string& model, bool drum) {
+  const std::string header = absl::StrCat(
       "name: \"", name, "\"\n",
       "citation: \"synthetic blind case generated by //studies/sim2real:blind --generate\"\n",
       "source: \"granular DEM truth model (effect and value in answer_key.pbtxt, scorer only)\"\n",
-      "description: \"model ", model, "; the last condition = validation, the others calibration\"\n",
-      "observables { name: \"angle_of_repose_deg\" unit: \"deg\" description: \"flank angle, 20-80% of the height\" }\n"
-      "observables { name: \"pile_height_m\" unit: \"m\" }\n"
-      "observables { name: \"runout_m\" unit: \"m\" description: \"98th percentile of s + r\" }\n"
-      "observables { name: \"center_of_mass_height_m\" unit: \"m\" }\n"
-      "observables { name: \"center_of_mass_distance_m\" unit: \"m\" }\n"
-      "observables { name: \"profile_height_m\" unit: \"m\" coordinate_unit: \"m\" description: \"surface height at distance s from the back wall/axis\" }\n");
+      "description: \"model ", model, "; the last condition = validation, the others calibration\"\n");
+  if (drum) {
+    return header +
+           "observables { name: \"theta_d_deg\" unit: \"deg\" description: \"dynamic angle from the front-glass image (thesis App. C.2)\" }\n"
+           "observables { name: \"front_velocity_m_per_s\" unit: \"m/s\" coordinate_unit: \"m\" description: \"downstream velocity v_yw within 2 d of the front glass at depth z below the drum axis, in the frame turning with the drum\" }\n";
+  }
+  return header +
+         "observables { name: \"angle_of_repose_deg\" unit: \"deg\" description: \"flank angle, 20-80% of the height\" }\n"
+         "observables { name: \"pile_height_m\" unit: \"m\" }\n"
+         "observables { name: \"runout_m\" unit: \"m\" description: \"98th percentile of s + r\" }\n"
+         "observables { name: \"center_of_mass_height_m\" unit: \"m\" }\n"
+         "observables { name: \"center_of_mass_distance_m\" unit: \"m\" }\n"
+         "observables { name: \"profile_height_m\" unit: \"m\" coordinate_unit: \"m\" description: \"surface height at distance s from the back wall/axis\" }\n";
 }
 
 // Directory of the cases for writing (generate) and reading (score).
@@ -220,15 +268,13 @@ absl::Status Generate(const SimulatorOptions& sim_options) {
     answer->set_noise_fraction_of_seed_sd(kNoiseFractionOfSeedSd);
     auto truth = RunAll(sim, rows, setting, kTruthFirstSeed, kTruthRuns);
     if (!truth.ok()) return truth.status();
-    const double floor = kSigmaFloorInDiameters * 1.125e-3;
     for (size_t i = 0; i < rows.size(); ++i) {
       double mean = 0, sd = 0, t = 0;
       for (const auto& r : *baseline) mean += r[i] / baseline->size();
       for (const auto& r : *baseline) sd += (r[i] - mean) * (r[i] - mean);
       sd = std::sqrt(sd / (baseline->size() - 1));
       for (const auto& r : *truth) t += r[i] / truth->size();
-      if (rows[i].observable == "angle_of_repose_deg") sd = std::max(sd, 0.05);
-      else sd = std::max(sd, floor);
+      sd = std::max(sd, SigmaFloor(rows[i].observable));
       const double noise = kNoiseFractionOfSeedSd * sd;
       rows[i].value = t + noise * rng.Normal();
       rows[i].uncertainty = std::sqrt(noise * noise + sd * sd / kTruthRuns);
@@ -241,7 +287,7 @@ absl::Status Generate(const SimulatorOptions& sim_options) {
         !s.ok())
       return s;
     if (auto s = WriteText(absl::StrCat(out_stem, ".sidecar.pbtxt"),
-                           Sidecar(recipe.name, recipe.model));
+                           Sidecar(recipe.name, recipe.model, IsDrum(*model)));
         !s.ok())
       return s;
     proto::BlindCase* c = suite.add_cases();

@@ -46,6 +46,37 @@ TEST(EffectLibrary, SideWallFrictionNeedsStandingWalls) {
   EXPECT_FALSE(EffectRegistry::Global().Find("side_wall_friction")->applicable(*heap).ok());
 }
 
+// The drum's end walls (rear plane and front glass, §3.4's side walls) are the side walls; the
+// mantle (a cylinder) is not, and its glued beads are the base.
+TEST(EffectLibrary, DrumSideWallsAreTheEndWalls) {
+  auto drum = LoadStudy("studies/sim2real/configs/drum_fast.pbtxt");
+  ASSERT_TRUE(drum.ok()) << drum.status();
+  const EffectDefinition* e = EffectRegistry::Global().Find("side_wall_friction");
+  ASSERT_TRUE(e->applicable(*drum).ok());
+  proto::Study edited = *drum;
+  ASSERT_TRUE(e->apply({0.6}, &edited).ok());
+  EXPECT_DOUBLE_EQ(Pair(edited, "glass", "side_glass").sliding_friction(), 0.6);
+  EXPECT_DOUBLE_EQ(Pair(edited, "glass", "wall_glass").sliding_friction(), 0.4);
+  const EffectDefinition* base = EffectRegistry::Global().Find("base_friction_and_damping");
+  ASSERT_TRUE(base->apply({0.2, 5.0}, &edited).ok());
+  EXPECT_DOUBLE_EQ(Pair(edited, "glass", "wall_glass").sliding_friction(), 0.2);
+  EXPECT_DOUBLE_EQ(Pair(edited, "glass", "side_glass").sliding_friction(), 0.6);
+}
+
+// The slab keeps its side walls: both channel walls and the back wall, not the far end stop.
+TEST(EffectLibrary, SlabSideWallsExcludeTheEndStop) {
+  proto::Study slab = Slab();
+  slab.mutable_walls(4)->set_material("end_glass");  // "end", the stop far beyond the pile
+  auto* m = slab.add_materials();
+  m->set_name("end_glass");
+  m->set_density_kg_per_m3(2500);
+  const EffectDefinition* e = EffectRegistry::Global().Find("side_wall_friction");
+  ASSERT_EQ(slab.walls(4).name(), "end");
+  ASSERT_TRUE(e->apply({0.6}, &slab).ok());
+  EXPECT_DOUBLE_EQ(Pair(slab, "glass", "side_glass").sliding_friction(), 0.6);
+  EXPECT_NE(Pair(slab, "glass", "end_glass").sliding_friction(), 0.6);
+}
+
 TEST(EffectLibrary, ParticleFrictionLeavesWallPairsAlone) {
   proto::Study slab = Slab();
   const EffectDefinition* e = EffectRegistry::Global().Find("particle_friction");

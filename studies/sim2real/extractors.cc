@@ -3,6 +3,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "studies/appC_calibration/column_collapse_observables.h"
+#include "studies/sim2real/drum_front_observables.h"
 #include "studies/sim2real/slab_profile_observables.h"
 
 namespace granular::sim2real {
@@ -51,6 +52,36 @@ absl::StatusOr<std::vector<double>> SlabExtract(const proto::Study& study, const
   return out;
 }
 
+absl::StatusOr<std::vector<double>> DrumExtract(const proto::Study& study, const RunRecord& record,
+                                                const std::vector<ObservableRequest>& requests) {
+  auto drum = AnalyseDrumFront(study, record);
+  if (!drum.ok()) return drum.status();
+  std::vector<double> out;
+  for (const ObservableRequest& r : requests) {
+    if (r.observable == "front_velocity_m_per_s") {
+      if (!r.has_coordinate) {
+        return absl::InvalidArgumentError(
+            "front_velocity_m_per_s needs a coordinate (depth z below the drum axis [m])");
+      }
+      auto v = FrontVelocityAt(drum->bands, r.coordinate);
+      if (!v.ok()) return v.status();
+      out.push_back(*v);
+      continue;
+    }
+    const auto it = drum->scalars.find(r.observable);
+    if (it == drum->scalars.end() || r.has_coordinate) {
+      std::vector<std::string> names;
+      for (const auto& [name, value] : drum->scalars) names.push_back(name);
+      return absl::InvalidArgumentError(absl::StrCat(
+          "drum_front extractor: unknown observable '", r.observable,
+          r.has_coordinate ? "' with a coordinate" : "'",
+          "; known: front_velocity_m_per_s (with coordinate z [m]), ", absl::StrJoin(names, ", ")));
+    }
+    out.push_back(it->second);
+  }
+  return out;
+}
+
 bool RegisterBuiltIns() {
   Registry()["slab_profile"] = SlabExtract;
   // The appendix-C study's own extractor, unchanged (plate at z = 0 in every config).
@@ -58,6 +89,8 @@ bool RegisterBuiltIns() {
       [](const proto::Study&, const RunRecord& record) {
         return ColumnCollapseObservables(record.frames.back(), 0.0, record.info.mean_diameter);
       });
+  // The drum calibration's front-glass camera (App. C.2): θ_d and the v_yw(z) profile.
+  Registry()["drum_front"] = DrumExtract;
   return true;
 }
 

@@ -16,8 +16,6 @@
 namespace granular::sim2real {
 namespace {
 
-constexpr const char* kCacheMagic = "granular-sim2real-run 1";
-
 std::string DirectoryOf(const std::string& path) {
   const size_t slash = path.rfind('/');
   return slash == std::string::npos ? "." : path.substr(0, slash);
@@ -31,36 +29,63 @@ absl::StatusOr<std::string> ReadText(const std::string& path) {
   return buffer.str();
 }
 
-struct CachedRun {
-  RunRecord record;
-};
+// Version 1 held the final particle state only (positions, radii, fixed flags): enough for the
+// collapse studies, which measure the pile at rest. Version 2 holds every recorded frame with
+// velocities and the time step, because a drum's observables are averages over a sampling window
+// of moving grains. Version 1 files are still read (the collapse runs cached before version 2);
+// only version 2 is written.
+constexpr const char* kCacheMagicV1 = "granular-sim2real-run 1";
+constexpr const char* kCacheMagicV2 = "granular-sim2real-run 2";
+
+bool ReadFrame(std::istream& in, int64_t count, bool with_velocities, Snapshot* snapshot) {
+  ParticleFrame& p = snapshot->particles;
+  for (int64_t i = 0; i < count; ++i) {
+    double x, y, z, r, vx = 0.0, vy = 0.0, vz = 0.0;
+    int fixed;
+    in >> x >> y >> z >> r >> fixed;
+    if (with_velocities) in >> vx >> vy >> vz;
+    if (!in) return false;
+    p.ids.push_back(i);
+    p.positions.emplace_back(x, y, z);
+    p.radii.push_back(r);
+    p.is_fixed.push_back(static_cast<uint8_t>(fixed));
+    if (with_velocities) p.velocities.emplace_back(vx, vy, vz);
+  }
+  return true;
+}
 
 bool ReadCache(const std::string& path, RunRecord* record) {
   std::ifstream in(path);
   if (!in) return false;
   std::string magic;
   std::getline(in, magic);
-  if (magic != kCacheMagic) return false;
   std::string key;
-  int64_t count = 0;
-  double time = 0.0;
-  in >> key >> record->info.mean_diameter >> key >> record->steps >> key >>
-      record->particle_steps >> key >> record->wall_seconds >> key >> time >> key >> count;
-  if (!in || count <= 0) return false;
-  Snapshot snapshot;
-  snapshot.time = time;
-  ParticleFrame& p = snapshot.particles;
-  for (int64_t i = 0; i < count; ++i) {
-    double x, y, z, r;
-    int fixed;
-    in >> x >> y >> z >> r >> fixed;
-    if (!in) return false;
-    p.ids.push_back(i);
-    p.positions.emplace_back(x, y, z);
-    p.radii.push_back(r);
-    p.is_fixed.push_back(static_cast<uint8_t>(fixed));
+  if (magic == kCacheMagicV1) {
+    int64_t count = 0;
+    double time = 0.0;
+    in >> key >> record->info.mean_diameter >> key >> record->steps >> key >>
+        record->particle_steps >> key >> record->wall_seconds >> key >> time >> key >> count;
+    if (!in || count <= 0) return false;
+    Snapshot snapshot;
+    snapshot.time = time;
+    if (!ReadFrame(in, count, false, &snapshot)) return false;
+    record->frames = {snapshot};
+    return true;
   }
-  record->frames = {snapshot};
+  if (magic != kCacheMagicV2) return false;
+  int64_t frames = 0;
+  in >> key >> record->info.mean_diameter >> key >> record->info.time_step >> key >>
+      record->steps >> key >> record->particle_steps >> key >> record->wall_seconds >> key >> frames;
+  if (!in || frames <= 0) return false;
+  record->frames.clear();
+  for (int64_t f = 0; f < frames; ++f) {
+    Snapshot snapshot;
+    int64_t count = 0;
+    in >> key >> snapshot.time >> key >> count;
+    if (!in || key != "particles" || count <= 0) return false;
+    if (!ReadFrame(in, count, true, &snapshot)) return false;
+    record->frames.push_back(std::move(snapshot));
+  }
   return true;
 }
 
@@ -69,16 +94,20 @@ absl::Status WriteCache(const std::string& path, const RunRecord& record) {
   {
     std::ofstream out(tmp);
     if (!out) return absl::UnavailableError(absl::StrCat("cannot write '", tmp, "'"));
-    const Snapshot& s = record.frames.back();
-    out << kCacheMagic << "\n";
-    out << absl::StrFormat("mean_diameter %.17g\nsteps %d\nparticle_steps %d\nwall_seconds %.6g\n"
-                           "time %.17g\nparticles %d\n",
-                           record.info.mean_diameter, record.steps, record.particle_steps,
-                           record.wall_seconds, s.time, s.particles.size());
-    for (size_t i = 0; i < s.particles.size(); ++i) {
-      const Eigen::Vector3d& x = s.particles.positions[i];
-      out << absl::StrFormat("%.10e %.10e %.10e %.10e %d\n", x.x(), x.y(), x.z(),
-                             s.particles.radii[i], s.particles.is_fixed[i] ? 1 : 0);
+    out << kCacheMagicV2 << "\n";
+    out << absl::StrFormat("mean_diameter %.17g\ntime_step %.17g\nsteps %d\nparticle_steps %d\n"
+                           "wall_seconds %.6g\nframes %d\n",
+                           record.info.mean_diameter, record.info.time_step, record.steps,
+                           record.particle_steps, record.wall_seconds, record.frames.size());
+    for (const Snapshot& s : record.frames) {
+      const ParticleFrame& p = s.particles;
+      out << absl::StrFormat("time %.17g particles %d\n", s.time, p.size());
+      for (size_t i = 0; i < p.size(); ++i) {
+        const Eigen::Vector3d& x = p.positions[i];
+        const Eigen::Vector3d v = p.velocities.empty() ? Eigen::Vector3d::Zero() : p.velocities[i];
+        out << absl::StrFormat("%.10e %.10e %.10e %.10e %d %.7e %.7e %.7e\n", x.x(), x.y(), x.z(),
+                               p.radii[i], p.is_fixed[i] ? 1 : 0, v.x(), v.y(), v.z());
+      }
     }
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0)

@@ -1,10 +1,12 @@
 // simulator.h -- runs a diagnosis model (Sim2RealModel: a study config per condition and one
-// extractor) with an effect applied, and caches every run's final state by config hash so the
+// extractor) with an effect applied, and caches every run's recorded frames by config hash so the
 // blind suite's truth data, the baselines and the sensitivities are simulated once.
 //
 // Cache: <cache_dir>/<16 hex digits of FNV-1a-64 of the effective Study text>.run, a text file
-// holding the final particle state (x y z r fixed), d̄, steps and particle-steps. Extraction runs
-// on the cached state, so a new set of measured observables reuses old runs.
+// holding every recorded frame (x y z r fixed vx vy vz; a collapse records only its final state,
+// a drum its sampling window), d̄, Δt, steps and particle-steps (version 2; version 1 files, the
+// final state without velocities, are still read). Extraction runs on the cached frames, so a
+// new set of measured observables reuses old runs.
 #ifndef STUDIES_SIM2REAL_SIMULATOR_H_
 #define STUDIES_SIM2REAL_SIMULATOR_H_
 
