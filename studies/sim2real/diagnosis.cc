@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <functional>
 #include <map>
 #include <numeric>
@@ -416,6 +417,8 @@ absl::StatusOr<proto::DiagnosisResult> Diagnose(const MeasurementSet& measuremen
   } else {
     effects = EffectRegistry::Global().All();
   }
+  std::deque<EffectDefinition> searched;
+  if (const absl::Status s = ApplySearchRanges(model.spec, &effects, &searched); !s.ok()) return s;
   const proto::Study& reference = model.conditions.begin()->second;
   std::map<std::string, Surrogate> surrogates;
   for (const EffectDefinition* effect : effects) {

@@ -1,5 +1,6 @@
 #include "studies/sim2real/effects.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <set>
@@ -7,6 +8,38 @@
 #include "absl/strings/str_cat.h"
 
 namespace granular::sim2real {
+
+absl::Status ApplySearchRanges(const proto::Sim2RealModel& model,
+                               std::vector<const EffectDefinition*>* candidates,
+                               std::deque<EffectDefinition>* searched) {
+  for (const proto::Sim2RealModel::SearchRange& range : model.search_ranges()) {
+    const std::string where = absl::StrCat("model search_ranges: effect '", range.effect(),
+                                           "' parameter '", range.parameter(), "'");
+    if (!(range.min() < range.max())) {
+      return absl::InvalidArgumentError(absl::StrCat(where, ": min ", range.min(),
+                                                     " must be below max ", range.max()));
+    }
+    auto it = std::find_if(candidates->begin(), candidates->end(),
+                           [&](const EffectDefinition* e) { return e->name == range.effect(); });
+    if (it == candidates->end()) {
+      return absl::InvalidArgumentError(absl::StrCat(where, ": not among the candidates"));
+    }
+    EffectDefinition copy = **it;
+    bool found = false;
+    for (EffectParameter& p : copy.parameters) {
+      if (p.name != range.parameter()) continue;
+      found = true;
+      p.present_min = p.PresentMin();
+      p.present_max = p.PresentMax();
+      p.prior_min = range.min();
+      p.prior_max = range.max();
+    }
+    if (!found) return absl::InvalidArgumentError(absl::StrCat(where, ": no such parameter"));
+    searched->push_back(std::move(copy));
+    *it = &searched->back();
+  }
+  return absl::OkStatus();
+}
 
 proto::EffectDeclaration EffectDefinition::Declaration() const {
   proto::EffectDeclaration out;

@@ -8,6 +8,7 @@
 #define STUDIES_SIM2REAL_EFFECTS_H_
 
 #include <cmath>
+#include <deque>
 #include <functional>
 #include <limits>
 #include <map>
@@ -53,6 +54,15 @@ struct EffectDefinition {
 
   proto::EffectDeclaration Declaration() const;
 };
+
+// A model's own search ranges (Sim2RealModel.search_ranges) applied to the candidates: each
+// named parameter of a named candidate gets the model's range as its searched range, and keeps
+// the library's as its present range. `candidates` then points into `searched` for the changed
+// effects (a deque, so the pointers stay valid). Fails naming the range when its effect is not a
+// candidate, its parameter does not exist, or min >= max.
+absl::Status ApplySearchRanges(const proto::Sim2RealModel& model,
+                               std::vector<const EffectDefinition*>* candidates,
+                               std::deque<EffectDefinition>* searched);
 
 class EffectRegistry {
  public:

@@ -85,5 +85,44 @@ TEST(EffectLibrary, ParticleFrictionLeavesWallPairsAlone) {
   EXPECT_DOUBLE_EQ(Pair(slab, "glass", "side_glass").sliding_friction(), 0.1);
 }
 
+// A model's search range replaces the searched range of that parameter only, keeps the
+// library's range as the present range, and leaves the registry's definition alone; bad ranges
+// are refused by name.
+TEST(EffectLibrary, ModelSearchRangesWidenOnlyTheNamedParameter) {
+  const EffectDefinition* rolling = EffectRegistry::Global().Find("rolling_resistance");
+  const EffectDefinition* restitution = EffectRegistry::Global().Find("restitution");
+  ASSERT_NE(rolling, nullptr);
+  ASSERT_NE(restitution, nullptr);
+  const double library_min = rolling->parameters[0].prior_min;
+  const double library_max = rolling->parameters[0].prior_max;
+  proto::Sim2RealModel model;
+  auto* range = model.add_search_ranges();
+  range->set_effect("rolling_resistance");
+  range->set_parameter("mu_r");
+  range->set_min(0.02);
+  range->set_max(0.3);
+  std::vector<const EffectDefinition*> candidates = {restitution, rolling};
+  std::deque<EffectDefinition> searched;
+  ASSERT_TRUE(ApplySearchRanges(model, &candidates, &searched).ok());
+  EXPECT_EQ(candidates[0], restitution);
+  ASSERT_NE(candidates[1], rolling);
+  const EffectParameter& mu_r = candidates[1]->parameters[0];
+  EXPECT_EQ(mu_r.prior_min, 0.02);
+  EXPECT_EQ(mu_r.prior_max, 0.3);
+  EXPECT_EQ(mu_r.PresentMin(), library_min);
+  EXPECT_EQ(mu_r.PresentMax(), library_max);
+  EXPECT_EQ(rolling->parameters[0].prior_max, library_max);  // the registry is untouched
+
+  range->set_max(0.01);  // below min
+  candidates = {restitution, rolling};
+  EXPECT_FALSE(ApplySearchRanges(model, &candidates, &searched).ok());
+  range->set_max(0.3);
+  range->set_parameter("mu_s");
+  EXPECT_FALSE(ApplySearchRanges(model, &candidates, &searched).ok());
+  range->set_parameter("mu_r");
+  candidates = {restitution};  // not a candidate
+  EXPECT_FALSE(ApplySearchRanges(model, &candidates, &searched).ok());
+}
+
 }  // namespace
 }  // namespace granular::sim2real
