@@ -162,6 +162,7 @@ absl::Status CoarseGrainAccumulator::Add(const Snapshot& snapshot) {
   absl::StatusOr<std::vector<int>> selected =
       ContactsInRegion(snapshot, extent, options_.contact_filter);
   if (!selected.ok()) return selected.status();
+  std::vector<FabricAccumulator> snapshot_fabric(sums_.size());
   for (const int c : *selected) {
     const Eigen::Vector3d point = frame.PositionInFrame(contacts.points[c]);
     const auto [x_begin, x_end] = CoveringRange(grid_.x_values, half.x(), point.x());
@@ -178,8 +179,23 @@ absl::Status CoarseGrainAccumulator::Add(const Snapshot& snapshot) {
         BoxSums& box = sums_[grid_.index(ix, iz)];
         box.stress_moment += moment;
         box.fabric.Add(normal, magnitude);
+        snapshot_fabric[grid_.index(ix, iz)].Add(normal, magnitude);
       }
     }
+  }
+  const Eigen::Vector3d axis_u = Eigen::Vector3d::Unit(options_.flow_plane_u);
+  const Eigen::Vector3d axis_v = Eigen::Vector3d::Unit(options_.flow_plane_v);
+  for (size_t b = 0; b < sums_.size(); ++b) {
+    if (snapshot_fabric[b].contact_count == 0) continue;
+    const absl::StatusOr<FabricTensors> fabric = snapshot_fabric[b].Finish();
+    if (!fabric.ok()) continue;
+    const std::optional<double> theta_c =
+        MajorAngleInPlane(fabric->chi_c, axis_u, axis_v, options_.degeneracy_tolerance);
+    const std::optional<double> theta_f =
+        MajorAngleInPlane(fabric->chi_f, axis_u, axis_v, options_.degeneracy_tolerance);
+    if (!theta_c.has_value() || !theta_f.has_value()) continue;
+    sums_[b].snapshot_misalignment_sum += FoldedMisalignment(*theta_c, *theta_f);
+    ++sums_[b].snapshot_misalignment_count;
   }
   ++snapshot_count_;
   return absl::OkStatus();
@@ -234,6 +250,10 @@ absl::StatusOr<CoarseGrainedFields> CoarseGrainAccumulator::Finish() const {
                                           options_.degeneracy_tolerance);
           if (box.theta_c.has_value() && box.theta_f.has_value()) {
             box.misalignment = FoldedMisalignment(*box.theta_c, *box.theta_f);
+          }
+          if (sums.snapshot_misalignment_count > 0) {
+            box.misalignment_per_snapshot =
+                sums.snapshot_misalignment_sum / sums.snapshot_misalignment_count;
           }
         }
       }

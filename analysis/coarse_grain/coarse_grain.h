@@ -93,6 +93,11 @@ struct BoxFields {
   std::optional<FabricTensors> fabric;         // χ^c, χ^f in F
   std::optional<double> theta_c, theta_f;      // [rad] in [0, π), flow plane
   std::optional<double> misalignment;          // δθ [rad] in [0, π/2]
+  // δθ of each snapshot's own χ^c, χ^f in the box, averaged over the snapshots that define it
+  // [rad]. The thesis does not say whether its δθ comes from time-averaged tensors (the field
+  // above) or from averaged per-frame angles; with few contacts per box and frame the latter
+  // carries a positive bias (|θ_c − θ_f| of noisy angles), so both are kept.
+  std::optional<double> misalignment_per_snapshot;
 };
 
 struct CoarseGrainedFields {
@@ -123,6 +128,8 @@ class CoarseGrainAccumulator {
     double solid_volume = 0.0, cell_volume = 0.0;
     int volume_particles = 0;
     FabricAccumulator fabric;
+    double snapshot_misalignment_sum = 0.0;  // Σ over snapshots of that snapshot's δθ [rad]
+    int snapshot_misalignment_count = 0;
   };
   CoarseGrainAccumulator(const CoarseGrainGrid& grid, const CoarseGrainOptions& options)
       : grid_(grid), options_(options), sums_(grid.x_values.size() * grid.z_values.size()) {}

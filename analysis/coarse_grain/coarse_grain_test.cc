@@ -118,6 +118,58 @@ void ExpectAnalyticFields(const CoarseGrainedFields& fields) {
   }
 }
 
+// Two frames whose force-transmission direction tilts by +15° and by −15° from a contact
+// direction fixed along y: the time-averaged tensors are aligned (δθ = 0), each frame is not.
+// Normals (0, cos 30°, ±sin 30°) carry |f| = 2 and 1 (then 1 and 2): χ^f_yz / (χ^f_yy − χ^f_zz)
+// = sin 60° (1/3) / cos 60°, so θ_f = ±½ atan(tan 60° / 3) = ±15°, θ_c = 0.
+TEST(CoarseGrainTest, PerSnapshotMisalignmentAveragesEachFramesAngle) {
+  Frame frame;
+  CoarseGrainGrid grid;
+  grid.frame = frame;
+  grid.x_values = {0.0};
+  grid.z_values = {0.0};
+  grid.y_center = 0.0;
+  grid.box_size = Eigen::Vector3d(4, 4, 4) * kDiameter;
+  auto frame_with_forces = [](double first, double second) {
+    Snapshot snapshot;
+    const double phi = 30.0 * kDegreesToRadians;
+    for (int k = 0; k < 2; ++k) {
+      snapshot.particles.ids.push_back(k);
+      snapshot.particles.positions.push_back(Eigen::Vector3d(0, (k - 0.5) * kDiameter, 0));
+      snapshot.particles.velocities.push_back(Eigen::Vector3d::Zero());
+      snapshot.particles.radii.push_back(0.5 * kDiameter);
+      snapshot.particles.masses.push_back(1e-6);
+    }
+    for (int c = 0; c < 2; ++c) {
+      const Eigen::Vector3d n(0.0, std::cos(phi), c == 0 ? std::sin(phi) : -std::sin(phi));
+      const double f = c == 0 ? first : second;
+      ContactFrame& contacts = snapshot.contacts;
+      contacts.first_ids.push_back(0);
+      contacts.second_ids.push_back(1);
+      contacts.wall_indices.push_back(-1);
+      contacts.points.push_back(Eigen::Vector3d::Zero());
+      contacts.normals.push_back(n);
+      contacts.normal_forces.push_back(f * kContactForce * n);
+      contacts.tangential_forces.push_back(Eigen::Vector3d::Zero());
+      contacts.branch_vectors.push_back(kDiameter * n);
+    }
+    snapshot.domain_min = Eigen::Vector3d::Constant(-4 * kDiameter);
+    snapshot.domain_max = Eigen::Vector3d::Constant(4 * kDiameter);
+    return snapshot;
+  };
+  absl::StatusOr<CoarseGrainAccumulator> accumulator =
+      CoarseGrainAccumulator::Create(grid, Options(false));
+  ASSERT_TRUE(accumulator.ok()) << accumulator.status();
+  ASSERT_TRUE(accumulator->Add(frame_with_forces(2.0, 1.0)).ok());
+  ASSERT_TRUE(accumulator->Add(frame_with_forces(1.0, 2.0)).ok());
+  absl::StatusOr<CoarseGrainedFields> fields = accumulator->Finish();
+  ASSERT_TRUE(fields.ok()) << fields.status();
+  const BoxFields& box = fields->at(0, 0);
+  ASSERT_TRUE(box.misalignment.has_value() && box.misalignment_per_snapshot.has_value());
+  EXPECT_NEAR(*box.misalignment, 0.0, 1e-12);
+  EXPECT_NEAR(*box.misalignment_per_snapshot, 15.0 * kDegreesToRadians, 1e-12);
+}
+
 TEST(CoarseGrainTest, SimpleShearInARotatedFrameGivesBackItsRate) {
   Frame frame;
   frame.origin_W = Eigen::Vector3d(0.1, -0.2, 0.05);

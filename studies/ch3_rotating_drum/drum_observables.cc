@@ -221,6 +221,11 @@ absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const Run
         if (!b.misalignment.has_value()) return std::nullopt;
         return *b.misalignment / kDegreesToRadians;
       });
+  const std::vector<WidthAverage> misalignment_per_snapshot =
+      average([](const BoxFields& b) -> std::optional<double> {
+        if (!b.misalignment_per_snapshot.has_value()) return std::nullopt;
+        return *b.misalignment_per_snapshot / kDegreesToRadians;
+      });
   const std::vector<WidthAverage> inertial =
       average([](const BoxFields& b) { return b.inertial_number; });
   const std::vector<WidthAverage> friction =
@@ -241,7 +246,7 @@ absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const Run
       {"z_over_d", "speed_over_sqrt_gd", "speed_spread", "delta_theta_deg", "delta_theta_spread_deg",
        "local_deformation", "inertial_number", "inertial_number_spread", "friction_ratio",
        "friction_ratio_spread", "volume_fraction", "pressure_pa", "coordination_number",
-       "velocity_fluctuation_over_sqrt_gd"});
+       "velocity_fluctuation_over_sqrt_gd", "delta_theta_per_snapshot_deg"});
   auto opt_scaled = [](const std::optional<double>& v, double scale) -> std::optional<double> {
     if (!v.has_value()) return std::nullopt;
     return *v / scale;
@@ -252,7 +257,8 @@ absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const Run
                      misalignment[k].spread, deformation[k].mean, inertial[k].mean,
                      inertial[k].spread, friction[k].mean, friction[k].spread, fraction[k].mean,
                      pressure[k].mean, coordination[k].mean,
-                     opt_scaled(fluctuation[k].mean, velocity_scale)});
+                     opt_scaled(fluctuation[k].mean, velocity_scale),
+                     misalignment_per_snapshot[k].mean});
   }
   out.profiles_csv = profiles.ToCsv();
   analysis::Table boxes({"x_over_d", "z_over_d", "inertial_number", "friction_ratio",
@@ -307,6 +313,20 @@ absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const Run
     s["z_2_diameters"] = layers->misalignment.z_2 / d;
     s["z_3_diameters"] = layers->misalignment.z_3 / d;
     s["delta_theta_plateau_deg"] = layers->misalignment.plateau_misalignment;
+    // The same layer, δθ from each frame's own tensors (BoxFields::misalignment_per_snapshot).
+    double plateau_sum = 0.0;
+    int plateau_count = 0;
+    for (const WidthAverage& w : misalignment_per_snapshot) {
+      if (!w.mean.has_value() || w.z < layers->misalignment.z_1 ||
+          w.z > layers->misalignment.z_2) {
+        continue;
+      }
+      plateau_sum += *w.mean;
+      ++plateau_count;
+    }
+    if (plateau_count > 0) {
+      s["delta_theta_plateau_per_snapshot_deg"] = plateau_sum / plateau_count;
+    }
     s["z_th_diameters"] = layers->velocity.z_th / d;
     s["velocity_decay_length_diameters"] = layers->velocity.decay_length / d;
     s["velocity_fit_points"] = layers->velocity.point_count;
