@@ -7,6 +7,7 @@ cc_binary(
         "//granular/common:rng",
         "//granular/contact:hooke_batch",
         "//granular/contact:hooke_contact",
+        "//granular/contact:pair_parameters",
         "//granular/contact:rolling_resistance",
         "@system_libs//:benchmark_main",
     ],

@@ -14,14 +14,20 @@
 namespace granular {
 namespace {
 
-void BM_HookeContactWithRolling(benchmark::State& state) {
+// The settle workload's law (shared/anchors/settle/params.json).
+PairParameters SettleAnchorParameters() {
   PairParameters params;
-  params.normal_stiffness = 3185.435;  // shared/anchors/settle/params.json
+  params.normal_stiffness = 3185.435;
   params.tangential_stiffness = 910.124;
   params.absolute_normal_damping = 6.80063e-3;
   params.sliding_friction = 0.4;
   params.rolling_friction = 0.03;
   params.rolling_model = RollingModel::kEpsd2;
+  return params;
+}
+
+void BM_HookeContactWithRolling(benchmark::State& state) {
+  const PairParameters params = SettleAnchorParameters();
   constexpr int kContacts = 256;
   Rng rng(1);
   std::vector<ContactGeometry> geometries;
@@ -54,13 +60,7 @@ BENCHMARK(BM_HookeContactWithRolling);
 void BM_HookeBatch(benchmark::State& state) {
   const HookeBatchIsa isa = ResolveHookeBatchIsa(static_cast<HookeBatchIsa>(state.range(0)));
   state.SetLabel(HookeBatchIsaName(isa));
-  HookeBatchCoefficients coefficients;
-  coefficients.normal_stiffness = 3185.435;  // shared/anchors/settle/params.json
-  coefficients.tangential_stiffness = 910.124;
-  coefficients.absolute_normal_damping = 6.80063e-3;
-  coefficients.sliding_friction = 0.4;
-  coefficients.rolling_friction = 0.03;
-  coefficients.rolling_stiffness_factor = 2.25 * 3185.435 * 0.03 * 0.03;
+  const HookeBatchCoefficients coefficients = ToHookeBatchCoefficients(SettleAnchorParameters());
   constexpr int kContacts = 256;
   constexpr int kPadded = kContacts + kHookeBatchPadding;
   Rng rng(1);
