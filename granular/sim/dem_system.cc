@@ -502,7 +502,7 @@ void DemSystem::ComputeForcesImpl(double closing_half_kick) {
         p.torque[i].setZero();
       }
       if (!kLevelSet && batch_pairs_) {
-        SpherePairRowsBatched(block_begin, block_end, block_end, dt, &thread_worst_ratio,
+        SpherePairRowsBatched(block_begin, block_end, dt, &thread_worst_ratio,
                               &thread_worst_pair);
         continue;
       }

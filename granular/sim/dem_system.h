@@ -239,10 +239,10 @@ class DemSystem {
   // Contact of pair `pair` (first i, second j) when one of them is an LS body; scatters like the
   // sphere kernel. Returns the overlap / smaller radius for the guard.
   double LevelSetPair(int32_t i, int32_t j, int64_t pair, int32_t block_end, double dt);
-  // Sphere pairs of rows [row_begin, row_end) of the force block ending at block_end, through
-  // the batch kernel (sphere_pair_batch.cc); scatters exactly as the scalar row loop does and
-  // raises *worst_ratio / *worst_pair like it.
-  void SpherePairRowsBatched(int32_t row_begin, int32_t row_end, int32_t block_end, double dt,
+  // Sphere pairs of the rows of force block [block_begin, block_end), through the batch kernel
+  // (sphere_pair_batch.cc); scatters exactly as the scalar row loop does and raises
+  // *worst_ratio / *worst_pair like it.
+  void SpherePairRowsBatched(int32_t block_begin, int32_t block_end, double dt,
                              double* worst_ratio, int64_t* worst_pair);
   // Chooses the sphere-pair kernel from the settings and the pair table (constructor).
   void ChoosePairKernel();

@@ -62,8 +62,8 @@ const char* DemSystem::pair_kernel_name() const {
   return batch_pairs_ ? HookeBatchIsaName(batch_isa_) : "scalar";
 }
 
-void DemSystem::SpherePairRowsBatched(int32_t row_begin, int32_t row_end, int32_t block_end,
-                                      double dt, double* worst_ratio, int64_t* worst_pair) {
+void DemSystem::SpherePairRowsBatched(int32_t block_begin, int32_t block_end, double dt,
+                                      double* worst_ratio, int64_t* worst_pair) {
   thread_local PairBatchScratch scratch;
   Particles& p = particles_;
   const int materials = pairs_.material_count();
@@ -75,9 +75,21 @@ void DemSystem::SpherePairRowsBatched(int32_t row_begin, int32_t row_end, int32_
   static_assert(sizeof(ContactHistory) == 6 * sizeof(double),
                 "the batch kernel reads ContactHistory as 6 doubles");
   double* histories = pair_history_.data()->tangential_displacement.data();
+  PairListView view;
+  view.first = list_.first_data();
+  view.second = list_.second_data();
+  view.shift_index = list_.shift_index_data();
+  view.shifts = list_.shifts_data();
+  view.position = p.position.data()->data();
+  view.radius = p.radius.data();
+  view.material = p.material.data();
+  view.material_count = materials;
+  view.touching = pair_touching_.data();
+  view.histories = histories;
 
-  for (int32_t chunk_begin = row_begin; chunk_begin < row_end; chunk_begin += kRowsPerChunk) {
-    const int32_t chunk_end = std::min(row_end, chunk_begin + kRowsPerChunk);
+  for (int32_t chunk_begin = block_begin; chunk_begin < block_end;
+       chunk_begin += kRowsPerChunk) {
+    const int32_t chunk_end = std::min(block_end, chunk_begin + kRowsPerChunk);
     // The touching test writes every listed pair once (branch-free), then the padding.
     scratch.Reserve(static_cast<size_t>(list_.row_begin(chunk_end) -
                                         list_.row_begin(chunk_begin)) +
@@ -85,17 +97,6 @@ void DemSystem::SpherePairRowsBatched(int32_t row_begin, int32_t row_end, int32_
     int32_t* out_first = scratch.first.data();
     int32_t* out_second = scratch.second.data();
     int64_t* out_pair = scratch.pair.data();
-    PairListView view;
-    view.first = list_.first_data();
-    view.second = list_.second_data();
-    view.shift_index = list_.shift_index_data();
-    view.shifts = list_.shifts_data();
-    view.position = p.position.data()->data();
-    view.radius = p.radius.data();
-    view.material = p.material.data();
-    view.material_count = materials;
-    view.touching = pair_touching_.data();
-    view.histories = histories;
     TouchingPairs found;
     found.first = out_first;
     found.second = out_second;
