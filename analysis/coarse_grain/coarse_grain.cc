@@ -44,6 +44,26 @@ std::optional<Eigen::Vector3d> Derivative(const std::vector<std::optional<Eigen:
   return std::nullopt;
 }
 
+// θ_c and θ_f in the flow plane and their folded misalignment δθ (§3.3), the rule shared by the
+// time-averaged tensors and each snapshot's own; each absent when its tensor is degenerate.
+struct FlowPlaneAngles {
+  std::optional<double> theta_c;
+  std::optional<double> theta_f;
+  std::optional<double> misalignment;
+};
+
+FlowPlaneAngles AnglesInFlowPlane(const FabricTensors& fabric, const CoarseGrainOptions& options) {
+  const Eigen::Vector3d axis_u = Eigen::Vector3d::Unit(options.flow_plane_u);
+  const Eigen::Vector3d axis_v = Eigen::Vector3d::Unit(options.flow_plane_v);
+  FlowPlaneAngles angles;
+  angles.theta_c = MajorAngleInPlane(fabric.chi_c, axis_u, axis_v, options.degeneracy_tolerance);
+  angles.theta_f = MajorAngleInPlane(fabric.chi_f, axis_u, axis_v, options.degeneracy_tolerance);
+  if (angles.theta_c.has_value() && angles.theta_f.has_value()) {
+    angles.misalignment = FoldedMisalignment(*angles.theta_c, *angles.theta_f);
+  }
+  return angles;
+}
+
 }  // namespace
 
 absl::StatusOr<CoarseGrainGrid> DrumCentreGrid(const Frame& frame, double mean_diameter,
@@ -183,18 +203,13 @@ absl::Status CoarseGrainAccumulator::Add(const Snapshot& snapshot) {
       }
     }
   }
-  const Eigen::Vector3d axis_u = Eigen::Vector3d::Unit(options_.flow_plane_u);
-  const Eigen::Vector3d axis_v = Eigen::Vector3d::Unit(options_.flow_plane_v);
   for (size_t b = 0; b < sums_.size(); ++b) {
     if (snapshot_fabric[b].contact_count == 0) continue;
     const absl::StatusOr<FabricTensors> fabric = snapshot_fabric[b].Finish();
     if (!fabric.ok()) continue;
-    const std::optional<double> theta_c =
-        MajorAngleInPlane(fabric->chi_c, axis_u, axis_v, options_.degeneracy_tolerance);
-    const std::optional<double> theta_f =
-        MajorAngleInPlane(fabric->chi_f, axis_u, axis_v, options_.degeneracy_tolerance);
-    if (!theta_c.has_value() || !theta_f.has_value()) continue;
-    sums_[b].snapshot_misalignment_sum += FoldedMisalignment(*theta_c, *theta_f);
+    const std::optional<double> misalignment = AnglesInFlowPlane(*fabric, options_).misalignment;
+    if (!misalignment.has_value()) continue;
+    sums_[b].snapshot_misalignment_sum += *misalignment;
     ++sums_[b].snapshot_misalignment_count;
   }
   ++snapshot_count_;
@@ -210,8 +225,6 @@ absl::StatusOr<CoarseGrainedFields> CoarseGrainAccumulator::Finish() const {
   fields.snapshot_count = snapshot_count_;
   fields.boxes.resize(sums_.size());
   const double volume = grid_.box_size.prod();
-  const Eigen::Vector3d axis_u = Eigen::Vector3d::Unit(options_.flow_plane_u);
-  const Eigen::Vector3d axis_v = Eigen::Vector3d::Unit(options_.flow_plane_v);
   for (int iz = 0; iz < grid_.z_count(); ++iz) {
     for (int ix = 0; ix < grid_.x_count(); ++ix) {
       const BoxSums& sums = sums_[grid_.index(ix, iz)];
@@ -244,13 +257,10 @@ absl::StatusOr<CoarseGrainedFields> CoarseGrainAccumulator::Finish() const {
         absl::StatusOr<FabricTensors> fabric = sums.fabric.Finish();
         if (fabric.ok()) {
           box.fabric = *fabric;
-          box.theta_c = MajorAngleInPlane(fabric->chi_c, axis_u, axis_v,
-                                          options_.degeneracy_tolerance);
-          box.theta_f = MajorAngleInPlane(fabric->chi_f, axis_u, axis_v,
-                                          options_.degeneracy_tolerance);
-          if (box.theta_c.has_value() && box.theta_f.has_value()) {
-            box.misalignment = FoldedMisalignment(*box.theta_c, *box.theta_f);
-          }
+          const FlowPlaneAngles angles = AnglesInFlowPlane(*fabric, options_);
+          box.theta_c = angles.theta_c;
+          box.theta_f = angles.theta_f;
+          box.misalignment = angles.misalignment;
           if (sums.snapshot_misalignment_count > 0) {
             box.misalignment_per_snapshot =
                 sums.snapshot_misalignment_sum / sums.snapshot_misalignment_count;

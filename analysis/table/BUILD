@@ -4,7 +4,10 @@ cc_library(
     name = "table",
     srcs = ["table.cc"],
     hdrs = ["table.h"],
-    deps = ["@system_libs//:absl"],
+    deps = [
+        "//granular/io:atomic_file",
+        "@system_libs//:absl",
+    ],
 )
 
 cc_test(

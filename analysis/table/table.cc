@@ -3,11 +3,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
+#include <set>
 
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
+#include "absl/strings/str_split.h"
+#include "absl/strings/strip.h"
+#include "granular/io/atomic_file.h"
 
 namespace granular::analysis {
 namespace {
@@ -64,12 +68,62 @@ std::string Table::ToCsv() const {
   return out;
 }
 
+absl::StatusOr<Table> Table::FromCsv(absl::string_view text, absl::string_view source) {
+  std::vector<absl::string_view> lines = absl::StrSplit(text, '\n');
+  while (!lines.empty() && absl::StripAsciiWhitespace(lines.back()).empty()) lines.pop_back();
+  if (lines.empty()) return absl::InvalidArgumentError(absl::StrCat(source, ": empty table"));
+  std::vector<std::string> columns;
+  std::set<std::string> seen;
+  for (absl::string_view name : absl::StrSplit(absl::StripAsciiWhitespace(lines[0]), ',')) {
+    std::string column(absl::StripAsciiWhitespace(name));
+    if (column.empty() || !seen.insert(column).second) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          source, ":1: column name '", column, "' is empty or repeated"));
+    }
+    columns.push_back(std::move(column));
+  }
+  Table table(columns);
+  for (size_t line = 1; line < lines.size(); ++line) {
+    std::vector<absl::string_view> fields =
+        absl::StrSplit(absl::StripAsciiWhitespace(lines[line]), ',');
+    if (fields.size() != columns.size()) {
+      return absl::InvalidArgumentError(absl::StrCat(source, ":", line + 1, ": ", fields.size(),
+                                                     " fields, the header has ", columns.size()));
+    }
+    std::vector<std::optional<double>> row;
+    for (size_t c = 0; c < fields.size(); ++c) {
+      const absl::string_view field = absl::StripAsciiWhitespace(fields[c]);
+      if (field.empty()) {
+        row.push_back(std::nullopt);
+        continue;
+      }
+      double value = 0.0;
+      if (!absl::SimpleAtod(field, &value) || !std::isfinite(value)) {
+        return absl::InvalidArgumentError(absl::StrCat(source, ":", line + 1, ": column '",
+                                                       columns[c], "' = '", field,
+                                                       "' is not a finite number"));
+      }
+      row.push_back(value);
+    }
+    table.AddRow(std::move(row));
+  }
+  return table;
+}
+
+absl::StatusOr<std::vector<std::optional<double>>> Table::Column(absl::string_view name) const {
+  for (size_t c = 0; c < columns_.size(); ++c) {
+    if (columns_[c] != name) continue;
+    std::vector<std::optional<double>> values;
+    values.reserve(rows_.size());
+    for (const auto& row : rows_) values.push_back(row[c]);
+    return values;
+  }
+  return absl::NotFoundError(
+      absl::StrCat("no column '", name, "' (columns: ", absl::StrJoin(columns_, ", "), ")"));
+}
+
 absl::Status Table::WriteCsv(const std::string& path) const {
-  std::ofstream file(path);
-  if (!file) return absl::NotFoundError(absl::StrCat("cannot open '", path, "' for writing"));
-  file << ToCsv();
-  if (!file) return absl::InternalError(absl::StrCat("failed writing '", path, "'"));
-  return absl::OkStatus();
+  return WriteFileAtomically(path, ToCsv());
 }
 
 }  // namespace granular::analysis

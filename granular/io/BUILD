@@ -142,3 +142,20 @@ cc_test(
         "@system_libs//:hdf5",
     ],
 )
+
+cc_library(
+    name = "atomic_file",
+    srcs = ["atomic_file.cc"],
+    hdrs = ["atomic_file.h"],
+    deps = ["@system_libs//:absl"],
+)
+
+cc_test(
+    name = "atomic_file_test",
+    size = "small",
+    srcs = ["atomic_file_test.cc"],
+    deps = [
+        ":atomic_file",
+        "@system_libs//:gtest_main",
+    ],
+)

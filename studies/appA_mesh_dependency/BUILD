@@ -30,6 +30,7 @@ cc_binary(
     deps = [
         ":mesh_dependency",
         "//granular/common:status_macros",
+        "//granular/io:atomic_file",
         "//studies/common:golden",
         "//proto:granular_cc_proto",
         "@system_libs//:absl",

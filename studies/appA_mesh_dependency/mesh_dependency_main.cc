@@ -15,6 +15,7 @@
 #include "absl/strings/str_cat.h"
 #include "google/protobuf/text_format.h"
 #include "granular/common/status_macros.h"
+#include "granular/io/atomic_file.h"
 #include "studies/appA_mesh_dependency/mesh_dependency.h"
 #include "studies/common/golden.h"
 
@@ -46,9 +47,7 @@ absl::Status Run() {
   ::mkdir(dir.c_str(), 0755);
   for (const auto& [key, contents] : results.text_files) {
     const std::string path = absl::StrCat(dir, "/", study.name(), ".", key);
-    std::ofstream out(path);
-    out << contents;
-    if (!out) return absl::InternalError(absl::StrCat("cannot write ", path));
+    RETURN_IF_ERROR(WriteFileAtomically(path, contents));
     std::printf("  wrote %s\n", path.c_str());
   }
   for (const auto& [name, value] : results.scalars) {

@@ -46,6 +46,7 @@ cc_binary(
     deps = [
         ":drum_observables",
         "//granular/common:status_macros",
+        "//granular/io:atomic_file",
         "//granular/io:hdf5_reader",
         "//granular/sim:study_config",
         "@system_libs//:absl",
@@ -59,4 +60,45 @@ study_golden_test(
     binary = ":rotating_drum",
     config = "configs/drum_periodic_w33.69_ci.pbtxt",
     golden = "golden/drum_periodic_w33.69_ci.golden.pbtxt",
+)
+
+cc_library(
+    name = "drum_sweep_lib",
+    srcs = ["drum_sweep.cc"],
+    hdrs = ["drum_sweep.h"],
+    deps = [
+        ":drum_observables",
+        "//analysis/fit:least_squares",
+        "//analysis/fit:model_fits",
+        "//analysis/table",
+        "//granular/io:hdf5_reader",
+        "@system_libs//:absl",
+    ],
+)
+
+# Thesis Fig. 3.5 over finished runs: pooled μ(I), μ against δθ in the creep layers, h_f and
+# I_th against the speed (README.md "Sweeps").
+cc_binary(
+    name = "drum_sweep",
+    srcs = ["drum_sweep_main.cc"],
+    deps = [
+        ":drum_sweep_lib",
+        "//granular/common:status_macros",
+        "//granular/io:atomic_file",
+        "//granular/io:hdf5_writer",
+        "//studies/common:version",
+        "@system_libs//:absl",
+    ],
+)
+
+cc_test(
+    name = "drum_sweep_test",
+    size = "small",
+    srcs = ["drum_sweep_test.cc"],
+    deps = [
+        ":drum_sweep_lib",
+        "//analysis/table",
+        "//granular/io:hdf5_writer",
+        "@system_libs//:gtest_main",
+    ],
 )

@@ -12,6 +12,7 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "granular/common/status_macros.h"
+#include "granular/io/atomic_file.h"
 #include "granular/io/hdf5_reader.h"
 #include "granular/sim/study_config.h"
 #include "studies/ch3_rotating_drum/drum_observables.h"
@@ -62,9 +63,7 @@ absl::Status Reanalyse() {
          {std::pair<std::string, const std::string*>{"profiles.csv", &analysis.profiles_csv},
           {"boxes.csv", &analysis.boxes_csv},
           {"surface.csv", &analysis.surface_csv}}) {
-      std::ofstream file(absl::StrCat(prefix, ".", suffix));
-      file << *text;
-      if (!file.good()) return absl::UnavailableError(absl::StrCat("cannot write ", prefix, ".", suffix));
+      RETURN_IF_ERROR(WriteFileAtomically(absl::StrCat(prefix, ".", suffix), *text));
     }
   }
   return absl::OkStatus();

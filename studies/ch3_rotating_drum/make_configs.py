@@ -26,6 +26,13 @@ G = 9.81  # [m/s^2]
 RESTITUTION = 0.82
 MU_P = 0.4
 MU_R = 0.03
+# App. C.2: the drum calibration tries mu_r = 0, 0.03, 0.05, 0.07 (bead-bead and bead-glued-bead;
+# none on the flat front glass) at the calibration speed 11.23 and the validation speeds 2.59,
+# 5.73 deg/s, walled W ~ 21 d with wall friction 0.4. 0.03 (the thesis's choice) is the default
+# config of every case; the others get their own files, "drum_w21_mu0.4_mur<mu_r>_w<speed>_<scale>".
+CALIBRATION_CASE = "w21_mu0.4"
+CALIBRATION_MU_R = [0.0, 0.05, 0.07]
+CALIBRATION_SPEEDS_DEG_PER_S = [2.59, 5.73, 11.23]
 D_DRUM_PAPER = 0.277  # [m], 246 d
 SPEEDS_DEG_PER_S = [2.59, 5.73, 11.23, 33.69, 67.38]
 # Settled solid fraction used to count the beads of a half fill (random packing, before the
@@ -85,7 +92,7 @@ def collision_time(k_scale):
     return math.pi / (math.sqrt(k / m_eff) * math.sqrt(1 - zeta ** 2))
 
 
-def plan(case, scale_name, speed_paper):
+def plan(case, scale_name, speed_paper, mu_r=MU_R):
     name, w0, wall_mu = case
     sc = SCALES[scale_name]
     radius = 0.5 * sc["drum_d"] * D_MEAN
@@ -117,7 +124,7 @@ def plan(case, scale_name, speed_paper):
     dt = 0.1 * collision_time(sc["k_scale"])
     steps = (t_fill + t_spin + t_sample) / dt
     particle_steps = steps * (count + glued_mantle + glued_rear)
-    return dict(name=name, scale=scale_name, periodic=periodic, width0=width0, bed_width=bed_width,
+    return dict(name=name, mu_r=mu_r, scale=scale_name, periodic=periodic, width0=width0, bed_width=bed_width,
                 x_low=x_low, wall_mu=wall_mu, radius=radius, speed=speed, speed_paper=speed_paper,
                 froude=froude, count=count, glued=glued_mantle + glued_rear, t_fill=t_fill,
                 t_spin=t_spin, t_sample=t_sample, dt=dt, steps=steps,
@@ -125,7 +132,8 @@ def plan(case, scale_name, speed_paper):
 
 
 def file_stem(p):
-    return "drum_%s_w%05.2f_%s" % (p["name"], p["speed_paper"], p["scale"])
+    variant = "" if p["mu_r"] == MU_R else "_mur%.2f" % p["mu_r"]
+    return "drum_%s%s_w%05.2f_%s" % (p["name"], variant, p["speed_paper"], p["scale"])
 
 
 def vec(x=0.0, y=0.0, z=0.0):
@@ -159,6 +167,9 @@ def config_text(p):
       "(~%.2g core-hours at %.0e particle-steps/s)." % (
           p["t_fill"], p["t_spin"], SPIN_UP_DEG, p["t_sample"], p["particle_steps"],
           p["particle_steps"] / ENGINE_SPEED / 3600, ENGINE_SPEED))
+    if p["mu_r"] != MU_R:
+        a("# App. C.2 calibration variant: rolling friction mu_r = %g (bead-bead and bead-glued-bead)"
+          " instead of %g." % (p["mu_r"], MU_R))
     a('name: "ch3_rotating_drum"')
     a("seed: 1")
     a("dimension: 3")
@@ -180,9 +191,9 @@ def config_text(p):
     a("  }")
     a("  rolling { model: EPSD2 }")
     a("  default_pair { sliding_friction: %g rolling_friction: %g restitution: %g }"
-      % (MU_P, MU_R, RESTITUTION))
+      % (MU_P, p["mu_r"], RESTITUTION))
     a('  pairs { first: "glass" second: "wall_glass" coefficients { sliding_friction: %g '
-      'rolling_friction: %g restitution: %g } }' % (p["wall_mu"], MU_R, RESTITUTION))
+      'rolling_friction: %g restitution: %g } }' % (p["wall_mu"], p["mu_r"], RESTITUTION))
     a('  pairs { first: "glass" second: "front_glass" coefficients { sliding_friction: %g '
       'rolling_friction: 0 restitution: %g } }' % (p["wall_mu"], RESTITUTION))
     a("}")
@@ -269,6 +280,10 @@ def all_plans():
         for case in CASES:
             for speed in SPEEDS_DEG_PER_S:
                 yield plan(case, scale, speed)
+        case = next(c for c in CASES if c[0] == CALIBRATION_CASE)
+        for speed in CALIBRATION_SPEEDS_DEG_PER_S:
+            for mu_r in CALIBRATION_MU_R:
+                yield plan(case, scale, speed, mu_r)
 
 
 def cost_table():

@@ -12,6 +12,7 @@ cc_library(
     srcs = ["golden.cc"],
     hdrs = ["golden.h"],
     deps = [
+        "//granular/io:atomic_file",
         "//proto:granular_cc_proto",
         "@system_libs//:absl",
         "@system_libs//:protobuf",
@@ -36,6 +37,7 @@ cc_library(
         ":golden",
         ":version",
         "//granular/common:status_macros",
+        "//granular/io:atomic_file",
         "//granular/io:hdf5_writer",
         "//granular/io:xdmf_sidecar",
         "//granular/sim:study_config",

@@ -13,6 +13,7 @@
 #include "absl/flags/usage.h"
 #include "absl/strings/str_cat.h"
 #include "granular/common/status_macros.h"
+#include "granular/io/atomic_file.h"
 #include "granular/io/hdf5_writer.h"
 #include "granular/io/xdmf_sidecar.h"
 #include "granular/sim/study_config.h"
@@ -133,9 +134,7 @@ absl::Status Run(const StudyDefinition& definition) {
                                : run_path;
   for (const auto& [key, text] : results.text_files) {
     const std::string path = absl::StrCat(stem, ".", key);
-    std::ofstream file(path);
-    file << text;
-    if (!file.good()) return absl::UnavailableError(absl::StrCat("cannot write '", path, "'"));
+    RETURN_IF_ERROR(WriteFileAtomically(path, text));
     table_paths.push_back(path);
   }
 

@@ -153,6 +153,7 @@ cc_library(
     srcs = ["report.cc"],
     hdrs = ["report.h"],
     deps = [
+        "//granular/io:atomic_file",
         "//proto:granular_cc_proto",
         "@system_libs//:absl",
     ],

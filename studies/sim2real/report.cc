@@ -6,6 +6,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
+#include "granular/io/atomic_file.h"
 
 namespace granular::sim2real {
 
@@ -101,10 +102,7 @@ std::string ResidualCsv(const proto::DiagnosisResult& r) {
 }
 
 absl::Status WriteText(const std::string& path, const std::string& text) {
-  std::ofstream out(path);
-  if (!out) return absl::UnavailableError(absl::StrCat("cannot write '", path, "'"));
-  out << text;
-  return out ? absl::OkStatus() : absl::DataLossError(absl::StrCat("short write to '", path, "'"));
+  return WriteFileAtomically(path, text);
 }
 
 }  // namespace granular::sim2real

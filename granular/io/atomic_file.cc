@@ -1,0 +1,31 @@
+#include "granular/io/atomic_file.h"
+
+#include <cstdio>
+#include <fstream>
+
+#include "absl/strings/str_cat.h"
+
+namespace granular {
+
+absl::Status WriteFileAtomically(const std::string& path, absl::string_view text) {
+  const std::string temporary = path + ".tmp";
+  {
+    std::ofstream file(temporary, std::ios::binary | std::ios::trunc);
+    if (!file) {
+      return absl::NotFoundError(absl::StrCat("cannot open '", temporary, "' for writing"));
+    }
+    file.write(text.data(), static_cast<std::streamsize>(text.size()));
+    file.close();
+    if (!file) {
+      std::remove(temporary.c_str());
+      return absl::InternalError(absl::StrCat("failed writing '", temporary, "'"));
+    }
+  }
+  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
+    std::remove(temporary.c_str());
+    return absl::InternalError(absl::StrCat("cannot rename '", temporary, "' to '", path, "'"));
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace granular

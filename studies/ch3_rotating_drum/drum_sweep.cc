@@ -1,0 +1,274 @@
+#include "studies/ch3_rotating_drum/drum_sweep.h"
+
+#include <cmath>
+#include <fstream>
+#include <iterator>
+#include <set>
+
+#include "absl/strings/str_cat.h"
+#include "analysis/fit/least_squares.h"
+#include "analysis/fit/model_fits.h"
+#include "analysis/table/table.h"
+#include "granular/io/hdf5_reader.h"
+#include "studies/ch3_rotating_drum/drum_observables.h"
+
+namespace granular {
+namespace {
+
+std::optional<double> Scalar(const DrumSweepMember& member, const std::string& name) {
+  const auto it = member.scalars.find(name);
+  if (it == member.scalars.end() || !std::isfinite(it->second)) return std::nullopt;
+  return it->second;
+}
+
+bool HasLayers(const DrumSweepMember& member) {
+  const std::optional<double> found = Scalar(member, "layers_found");
+  return found.has_value() && *found == 1.0;
+}
+
+// Pearson correlation of two equally long samples; nullopt when either has no spread.
+std::optional<double> Correlation(const std::vector<double>& x, const std::vector<double>& y) {
+  const double n = static_cast<double>(x.size());
+  double mx = 0.0, my = 0.0;
+  for (size_t k = 0; k < x.size(); ++k) {
+    mx += x[k] / n;
+    my += y[k] / n;
+  }
+  double sxx = 0.0, syy = 0.0, sxy = 0.0;
+  for (size_t k = 0; k < x.size(); ++k) {
+    sxx += (x[k] - mx) * (x[k] - mx);
+    syy += (y[k] - my) * (y[k] - my);
+    sxy += (x[k] - mx) * (y[k] - my);
+  }
+  if (!(sxx > 0.0) || !(syy > 0.0)) return std::nullopt;
+  return sxy / std::sqrt(sxx * syy);
+}
+
+// Straight line y = a + c x with the slope's standard error into `scalars` under `name`
+// ("<name>", "<name>_error"); nothing when fewer than 3 points or no spread in x.
+void AddSlope(const std::vector<double>& x, const std::vector<double>& y, const std::string& name,
+              std::map<std::string, double>* scalars) {
+  if (x.size() < 3) return;
+  const absl::StatusOr<analysis::FitResult> line = analysis::FitStraightLine(x, y);
+  if (!line.ok()) return;
+  (*scalars)[name] = line->parameters(1);
+  (*scalars)[name + "_error"] = line->standard_errors(1);
+}
+
+}  // namespace
+
+std::string DrumSweepCaseLabel(const std::string& stem) {
+  // The speed part: "_w" + digits + "." + digits, followed by "_" or the end.
+  for (size_t at = stem.find("_w"); at != std::string::npos; at = stem.find("_w", at + 1)) {
+    size_t k = at + 2;
+    const size_t digits_begin = k;
+    while (k < stem.size() && std::isdigit(static_cast<unsigned char>(stem[k]))) ++k;
+    if (k == digits_begin || k >= stem.size() || stem[k] != '.') continue;
+    const size_t fraction_begin = ++k;
+    while (k < stem.size() && std::isdigit(static_cast<unsigned char>(stem[k]))) ++k;
+    if (k == fraction_begin || (k < stem.size() && stem[k] != '_')) continue;
+    return stem.substr(0, at) + stem.substr(k);
+  }
+  return stem;
+}
+
+absl::StatusOr<std::vector<DrumProfileRow>> ParseDrumProfiles(const std::string& csv_text,
+                                                              const std::string& source) {
+  absl::StatusOr<analysis::Table> table = analysis::Table::FromCsv(csv_text, source);
+  if (!table.ok()) return table.status();
+  std::map<std::string, std::vector<std::optional<double>>> columns;
+  for (const char* name : {"z_over_d", "inertial_number", "friction_ratio", "delta_theta_deg"}) {
+    absl::StatusOr<std::vector<std::optional<double>>> column = table->Column(name);
+    if (!column.ok()) {
+      return absl::InvalidArgumentError(absl::StrCat(source, ": ", column.status().message()));
+    }
+    columns[name] = *std::move(column);
+  }
+  std::vector<DrumProfileRow> rows;
+  for (size_t k = 0; k < table->row_count(); ++k) {
+    if (!columns["z_over_d"][k].has_value()) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(source, ":", k + 2, ": z_over_d is empty (every row needs its depth)"));
+    }
+    DrumProfileRow row;
+    row.z_over_d = *columns["z_over_d"][k];
+    row.inertial_number = columns["inertial_number"][k];
+    row.friction_ratio = columns["friction_ratio"][k];
+    row.delta_theta_deg = columns["delta_theta_deg"][k];
+    if (!rows.empty() && !(row.z_over_d > rows.back().z_over_d)) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          source, ":", k + 2, ": z_over_d = ", row.z_over_d, " does not increase"));
+    }
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+absl::StatusOr<DrumSweepMember> LoadDrumSweepMember(const std::string& run_path) {
+  if (run_path.size() <= 3 || run_path.substr(run_path.size() - 3) != ".h5") {
+    return absl::InvalidArgumentError(
+        absl::StrCat("sweep member '", run_path, "': expected a run file ending in .h5"));
+  }
+  absl::StatusOr<RunReader> reader = RunReader::Open(run_path);
+  if (!reader.ok()) return reader.status();
+  DrumSweepMember member;
+  absl::StatusOr<std::map<std::string, double>> results = reader->ReadResults();
+  if (!results.ok()) return results.status();
+  member.scalars = *std::move(results);
+  if (!member.scalars.count("paper_speed_deg_per_s")) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        run_path, ": /results lacks paper_speed_deg_per_s (not a rotating_drum run?)"));
+  }
+  const std::string stem_path = run_path.substr(0, run_path.size() - 3);
+  const size_t slash = stem_path.find_last_of('/');
+  member.label = slash == std::string::npos ? stem_path : stem_path.substr(slash + 1);
+  member.case_label = DrumSweepCaseLabel(member.label);
+  const std::string profiles_path = stem_path + ".profiles.csv";
+  std::ifstream file(profiles_path);
+  if (!file) {
+    return absl::NotFoundError(absl::StrCat("sweep member '", run_path, "': no profile table '",
+                                            profiles_path, "' beside it"));
+  }
+  const std::string text((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  absl::StatusOr<std::vector<DrumProfileRow>> profile = ParseDrumProfiles(text, profiles_path);
+  if (!profile.ok()) return profile.status();
+  member.profile = *std::move(profile);
+  return member;
+}
+
+absl::StatusOr<DrumSweepAnalysis> AnalyseDrumSweep(const std::vector<DrumSweepMember>& members) {
+  if (members.empty()) return absl::InvalidArgumentError("drum sweep: no members");
+  std::set<std::string> labels;
+  for (const DrumSweepMember& member : members) {
+    if (!labels.insert(member.label).second) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("drum sweep: member '", member.label, "' given twice"));
+    }
+  }
+  DrumSweepAnalysis out;
+  std::map<std::string, double>& s = out.scalars;
+  s["sweep_members"] = static_cast<double>(members.size());
+
+  analysis::Table members_table(
+      {"member", "case", "paper_speed_deg_per_s", "drum_speed_deg_per_s", "froude_number",
+       "surface_angle_deg", "z_surf_diameters", "z_2_diameters", "z_th_diameters",
+       "z_3_diameters", "h_f_diameters", "inertial_number_at_zth", "delta_theta_plateau_deg",
+       "stationary", "mu_i_points", "creep_points"});
+  analysis::Table mu_i_table({"member", "z_over_d", "inertial_number", "friction_ratio"});
+  analysis::Table creep_table({"member", "z_over_d", "delta_theta_deg", "friction_ratio"});
+  std::vector<double> pooled_i, pooled_mu, creep_delta_theta, creep_mu;
+  // Per case: (log10 thesis speed, value) for h_f, z_th and log10 I_th.
+  std::map<std::string, std::vector<std::pair<double, double>>> h_f_by_case, z_th_by_case,
+      i_th_by_case;
+  std::map<std::string, int> index_of_case;
+  int layered = 0;
+  for (size_t m = 0; m < members.size(); ++m) {
+    const DrumSweepMember& member = members[m];
+    const std::optional<double> z_surf = Scalar(member, "z_surf_diameters");
+    const std::optional<double> z_th = Scalar(member, "z_th_diameters");
+    const std::optional<double> z_3 = Scalar(member, "z_3_diameters");
+    const bool layers = HasLayers(member);
+    layered += layers ? 1 : 0;
+    int mu_i_points = 0, creep_points = 0;
+    for (const DrumProfileRow& row : member.profile) {
+      if (!layers || !row.friction_ratio.has_value()) continue;
+      const double z = row.z_over_d;
+      if (z_surf.has_value() && z_th.has_value() && z >= *z_surf && z <= *z_th &&
+          row.inertial_number.has_value() && *row.inertial_number > 0.0 &&
+          *row.inertial_number <= kDiluteInertialNumber) {
+        pooled_i.push_back(*row.inertial_number);
+        pooled_mu.push_back(*row.friction_ratio);
+        mu_i_table.AddRow({static_cast<double>(m), z, row.inertial_number, row.friction_ratio});
+        ++mu_i_points;
+      }
+      if (z_th.has_value() && z_3.has_value() && z > *z_th && z <= *z_3 &&
+          row.delta_theta_deg.has_value()) {
+        creep_delta_theta.push_back(*row.delta_theta_deg);
+        creep_mu.push_back(*row.friction_ratio);
+        creep_table.AddRow({static_cast<double>(m), z, row.delta_theta_deg, row.friction_ratio});
+        ++creep_points;
+      }
+    }
+    const double speed = member.scalars.at("paper_speed_deg_per_s");
+    const std::optional<double> h_f = Scalar(member, "h_f_diameters");
+    const std::optional<double> i_th = Scalar(member, "inertial_number_at_zth");
+    if (layers && speed > 0.0) {
+      if (h_f.has_value()) h_f_by_case[member.case_label].push_back({std::log10(speed), *h_f});
+      if (z_th.has_value()) z_th_by_case[member.case_label].push_back({std::log10(speed), *z_th});
+      if (i_th.has_value() && *i_th > 0.0) {
+        i_th_by_case[member.case_label].push_back({std::log10(speed), std::log10(*i_th)});
+      }
+    }
+    const int case_index =
+        index_of_case.emplace(member.case_label, static_cast<int>(index_of_case.size()))
+            .first->second;
+    members_table.AddRow({static_cast<double>(m), static_cast<double>(case_index), speed, Scalar(member, "drum_speed_deg_per_s"),
+                          Scalar(member, "froude_number"), Scalar(member, "surface_angle_deg"),
+                          z_surf, Scalar(member, "z_2_diameters"), z_th, z_3, h_f, i_th,
+                          Scalar(member, "delta_theta_plateau_deg"), Scalar(member, "stationary"),
+                          static_cast<double>(mu_i_points), static_cast<double>(creep_points)});
+  }
+  s["members_with_layers"] = layered;
+  s["mu_i_points"] = static_cast<double>(pooled_i.size());
+  s["creep_points"] = static_cast<double>(creep_mu.size());
+
+  const absl::StatusOr<analysis::LinearMuIFit> linear = analysis::FitLinearMuI(pooled_i, pooled_mu);
+  const absl::StatusOr<analysis::NonLinearMuIFit> nonlinear =
+      analysis::FitNonLinearMuI(pooled_i, pooled_mu, {}, kThesisI0);
+  s["mu_i_fit_found"] = linear.ok() && nonlinear.ok() ? 1.0 : 0.0;
+  if (linear.ok()) {
+    s["mu_s"] = linear->mu_s.value;
+    s["mu_s_error"] = linear->mu_s.standard_error;
+    s["mu_i_slope_b"] = linear->b.value;
+    s["mu_i_slope_b_error"] = linear->b.standard_error;
+  }
+  if (nonlinear.ok()) {
+    s["mu_1"] = nonlinear->mu_1.value;
+    s["mu_1_error"] = nonlinear->mu_1.standard_error;
+    s["mu_2"] = nonlinear->mu_2.value;
+    s["mu_2_error"] = nonlinear->mu_2.standard_error;
+  }
+  if (!pooled_i.empty()) {
+    double i_min = pooled_i.front(), i_max = pooled_i.front();
+    for (double i : pooled_i) {
+      i_min = std::min(i_min, i);
+      i_max = std::max(i_max, i);
+    }
+    s["mu_i_points_min_inertial_number"] = i_min;
+    s["mu_i_points_max_inertial_number"] = i_max;
+  }
+
+  const size_t creep_before = s.size();
+  AddSlope(creep_delta_theta, creep_mu, "creep_mu_per_delta_theta_deg", &s);
+  s["creep_fit_found"] = s.size() > creep_before ? 1.0 : 0.0;
+  if (const std::optional<double> r = Correlation(creep_delta_theta, creep_mu); r.has_value())
+    s["creep_mu_delta_theta_correlation"] = *r;
+
+  // Against speed: one slope per case and per decade of the thesis speed. Scalar names carry
+  // the case's index in order of first appearance (HDF5 names stay short and fixed); the members
+  // table maps members to cases.
+  for (const auto& [label, index] : index_of_case) {
+    for (const auto& [by_case, name] :
+         {std::pair<const decltype(h_f_by_case)*, const char*>{&h_f_by_case,
+                                                              "h_f_diameters_per_speed_decade"},
+          {&z_th_by_case, "z_th_diameters_per_speed_decade"},
+          {&i_th_by_case, "log10_i_th_per_speed_decade"}}) {
+      std::vector<double> x, y;
+      const auto it = by_case->find(label);
+      if (it == by_case->end()) continue;
+      for (const auto& [log_speed, value] : it->second) {
+        x.push_back(log_speed);
+        y.push_back(value);
+      }
+      AddSlope(x, y, absl::StrCat("case", index, "_", name), &s);
+    }
+  }
+  out.case_labels.resize(index_of_case.size());
+  for (const auto& [label, index] : index_of_case) out.case_labels[index] = label;
+  out.members_csv = members_table.ToCsv();
+  out.mu_i_points_csv = mu_i_table.ToCsv();
+  out.creep_points_csv = creep_table.ToCsv();
+  return out;
+}
+
+}  // namespace granular

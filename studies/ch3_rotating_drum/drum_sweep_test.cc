@@ -1,0 +1,148 @@
+#include "studies/ch3_rotating_drum/drum_sweep.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+#include "analysis/table/table.h"
+#include "granular/io/hdf5_writer.h"
+#include "gtest/gtest.h"
+
+namespace granular {
+namespace {
+
+// A member whose dense-layer points lie on μ = μ_s + b I exactly and whose creep points lie on
+// μ = a + c δθ, with I(z) = I_top exp(−z / λ) (the thesis's exponential velocity profile gives
+// an exponential I). Rows every d̄ from z = −2 (above the surface) to 30.
+DrumSweepMember SyntheticMember(const std::string& label, double speed, double z_th, double h_f,
+                                double mu_s, double b, double a, double c) {
+  DrumSweepMember m;
+  m.label = label;
+  m.case_label = DrumSweepCaseLabel(label);
+  const double z_surf = 1.0, z_3 = 24.0;
+  m.scalars = {{"paper_speed_deg_per_s", speed}, {"layers_found", 1.0},
+               {"z_surf_diameters", z_surf},     {"z_th_diameters", z_th},
+               {"z_3_diameters", z_3},           {"h_f_diameters", h_f},
+               {"inertial_number_at_zth", 0.2 * std::exp(-z_th / 3.0)}};
+  for (int k = -2; k <= 30; ++k) {
+    DrumProfileRow row;
+    row.z_over_d = k;
+    const double i = 0.2 * std::exp(-k / 3.0);
+    row.inertial_number = i;
+    const double delta_theta = k <= z_th ? 1.0 : 1.0 + 0.8 * (k - z_th);
+    row.delta_theta_deg = delta_theta;
+    row.friction_ratio = k <= z_th ? mu_s + b * i : a + c * delta_theta;
+    if (k < z_surf) row.friction_ratio = 5.0;  // dilute boxes above the surface: must be left out
+    m.profile.push_back(row);
+  }
+  return m;
+}
+
+TEST(DrumSweepTest, CaseLabelDropsOnlyTheSpeed) {
+  EXPECT_EQ(DrumSweepCaseLabel("drum_periodic_w33.69_ci"), "drum_periodic_ci");
+  EXPECT_EQ(DrumSweepCaseLabel("drum_w21_mu0.4_w02.59_lite"), "drum_w21_mu0.4_lite");
+  EXPECT_EQ(DrumSweepCaseLabel("drum_w10_mu0.4_w67.38"), "drum_w10_mu0.4");
+  EXPECT_EQ(DrumSweepCaseLabel("column_collapse"), "column_collapse");
+}
+
+TEST(DrumSweepTest, PooledFitsRecoverTheLawsOfEveryMember) {
+  // Three speeds of one case; the deeper z_th at higher speed adds lower-I points, so only
+  // pooling covers I from ~1e-3 to 0.2.
+  const std::vector<DrumSweepMember> members = {
+      SyntheticMember("drum_periodic_w05.73_ci", 5.73, 8.0, 6.0, 0.41, 0.86, 0.6, -0.01),
+      SyntheticMember("drum_periodic_w11.23_ci", 11.23, 11.0, 8.0, 0.41, 0.86, 0.6, -0.01),
+      SyntheticMember("drum_periodic_w33.69_ci", 33.69, 15.0, 12.0, 0.41, 0.86, 0.6, -0.01)};
+  absl::StatusOr<DrumSweepAnalysis> sweep = AnalyseDrumSweep(members);
+  ASSERT_TRUE(sweep.ok()) << sweep.status();
+  const auto& s = sweep->scalars;
+  // Points z_surf = 1 ... z_th per member: 8 + 11 + 15.
+  EXPECT_EQ(s.at("mu_i_points"), 34.0);
+  EXPECT_NEAR(s.at("mu_s"), 0.41, 1e-12);
+  EXPECT_NEAR(s.at("mu_i_slope_b"), 0.86, 1e-10);
+  EXPECT_EQ(s.at("mu_i_fit_found"), 1.0);
+  EXPECT_NEAR(s.at("creep_mu_per_delta_theta_deg"), -0.01, 1e-12);
+  EXPECT_NEAR(s.at("creep_mu_delta_theta_correlation"), -1.0, 1e-12);
+  // z_th < z <= z_3 = 24: 16 + 13 + 9.
+  EXPECT_EQ(s.at("creep_points"), 38.0);
+  // h_f against log10 speed: slope from the three points (6, 8, 12).
+  std::vector<double> x = {std::log10(5.73), std::log10(11.23), std::log10(33.69)};
+  std::vector<double> y = {6.0, 8.0, 12.0};
+  double mx = (x[0] + x[1] + x[2]) / 3, my = (y[0] + y[1] + y[2]) / 3, sxy = 0, sxx = 0;
+  for (int k = 0; k < 3; ++k) {
+    sxy += (x[k] - mx) * (y[k] - my);
+    sxx += (x[k] - mx) * (x[k] - mx);
+  }
+  EXPECT_NEAR(s.at("case0_h_f_diameters_per_speed_decade"), sxy / sxx, 1e-10);
+  EXPECT_GT(s.at("case0_z_th_diameters_per_speed_decade"), 0.0);
+  // log10 I_th = log10 0.2 − z_th / (3 ln 10): falls with speed here (deeper z_th).
+  EXPECT_LT(s.at("case0_log10_i_th_per_speed_decade"), 0.0);
+  ASSERT_EQ(sweep->case_labels.size(), 1u);
+  EXPECT_EQ(sweep->case_labels[0], "drum_periodic_ci");
+  absl::StatusOr<analysis::Table> table = analysis::Table::FromCsv(sweep->members_csv, "members");
+  ASSERT_TRUE(table.ok());
+  EXPECT_EQ(table->row_count(), 3u);
+}
+
+TEST(DrumSweepTest, MembersWithoutLayersAreListedButGiveNoPoints) {
+  DrumSweepMember flat = SyntheticMember("drum_w10_mu0.4_w02.59_ci", 2.59, 8.0, 6.0, 0.4, 1, 0.6, 0);
+  flat.scalars["layers_found"] = 0.0;
+  DrumSweepMember good = SyntheticMember("drum_w10_mu0.4_w05.73_ci", 5.73, 8.0, 6.0, 0.4, 1, 0.6, 0);
+  absl::StatusOr<DrumSweepAnalysis> sweep = AnalyseDrumSweep({flat, good});
+  ASSERT_TRUE(sweep.ok()) << sweep.status();
+  EXPECT_EQ(sweep->scalars.at("members_with_layers"), 1.0);
+  EXPECT_EQ(sweep->scalars.at("mu_i_points"), 8.0);
+  // One speed with layers: no slope against speed.
+  EXPECT_EQ(sweep->scalars.count("case0_h_f_diameters_per_speed_decade"), 0u);
+}
+
+TEST(DrumSweepTest, RejectsNoMembersAndDuplicates) {
+  EXPECT_FALSE(AnalyseDrumSweep({}).ok());
+  const DrumSweepMember m = SyntheticMember("drum_periodic_w05.73_ci", 5.73, 8, 6, 0.4, 1, 0.6, 0);
+  const absl::Status twice = AnalyseDrumSweep({m, m}).status();
+  EXPECT_EQ(twice.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(twice.message().find("drum_periodic_w05.73_ci"), std::string::npos) << twice;
+}
+
+TEST(DrumSweepTest, ParsesTheStudyProfileTableAndNamesBadRows) {
+  const std::string csv =
+      "z_over_d,speed_over_sqrt_gd,delta_theta_deg,inertial_number,friction_ratio\n"
+      "-1,0.5,,,\n0,0.4,2.5,0.1,0.45\n1,0.3,3,0.05,0.43\n";
+  absl::StatusOr<std::vector<DrumProfileRow>> rows = ParseDrumProfiles(csv, "p.csv");
+  ASSERT_TRUE(rows.ok()) << rows.status();
+  ASSERT_EQ(rows->size(), 3u);
+  EXPECT_FALSE((*rows)[0].friction_ratio.has_value());
+  EXPECT_EQ(*(*rows)[2].inertial_number, 0.05);
+  const absl::Status missing = ParseDrumProfiles("z_over_d,inertial_number\n0,1\n", "p.csv").status();
+  EXPECT_NE(missing.message().find("friction_ratio"), std::string::npos) << missing;
+  const absl::Status order = ParseDrumProfiles(
+      "z_over_d,inertial_number,friction_ratio,delta_theta_deg\n1,,,\n0,,,\n", "p.csv").status();
+  EXPECT_NE(order.message().find("p.csv:3"), std::string::npos) << order;
+}
+
+TEST(DrumSweepTest, LoadsARunFileAndItsProfileTable) {
+  const std::string dir = std::getenv("TEST_TMPDIR");
+  const std::string run = dir + "/drum_periodic_w11.23_ci.h5";
+  RunMetadata metadata;
+  metadata.study_name = "ch3_rotating_drum";
+  absl::StatusOr<RunWriter> writer = RunWriter::Create(run, metadata);
+  ASSERT_TRUE(writer.ok()) << writer.status();
+  ASSERT_TRUE(writer->WriteScalarResults({{"paper_speed_deg_per_s", 11.23}, {"z_th_diameters", 9}}).ok());
+  ASSERT_TRUE(writer->Finish().ok());
+  // No profile table yet: the error names it.
+  const absl::Status no_table = LoadDrumSweepMember(run).status();
+  EXPECT_EQ(no_table.code(), absl::StatusCode::kNotFound);
+  EXPECT_NE(no_table.message().find("drum_periodic_w11.23_ci.profiles.csv"), std::string::npos);
+  std::ofstream(dir + "/drum_periodic_w11.23_ci.profiles.csv")
+      << "z_over_d,inertial_number,friction_ratio,delta_theta_deg\n0,0.1,0.45,2\n";
+  absl::StatusOr<DrumSweepMember> member = LoadDrumSweepMember(run);
+  ASSERT_TRUE(member.ok()) << member.status();
+  EXPECT_EQ(member->label, "drum_periodic_w11.23_ci");
+  EXPECT_EQ(member->case_label, "drum_periodic_ci");
+  EXPECT_EQ(member->scalars.at("z_th_diameters"), 9.0);
+  EXPECT_EQ(member->profile.size(), 1u);
+  EXPECT_FALSE(LoadDrumSweepMember(dir + "/x.csv").ok());
+}
+
+}  // namespace
+}  // namespace granular

@@ -1,0 +1,109 @@
+#!/usr/bin/python3
+"""Fig. 3.5-style plots of a drum sweep from the tables drum_sweep writes.
+
+    /usr/bin/python3 studies/ch3_rotating_drum/plot_sweep.py out/<dir>/<prefix>.h5
+
+Reads <prefix>.members.csv, .mu_i_points.csv and .creep_points.csv and the pooled fits in the
+.h5's /results and the case names in its /metadata (h5py); writes <prefix>.fig3_5.png with
+(a) mu(I) of every member with the pooled and the thesis fits, mu against delta-theta in the
+creep layers, (b) h_f = z_2 - z_surf (and z_th - z_surf: the thesis has z_2 = z_th, and z_th comes from the
+smoother |v| profile) and (c) I_th against the thesis speed, one line per case.
+"""
+import csv
+import sys
+
+import h5py
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+THESIS = {"mu_s": 0.4148, "b": 0.8628, "mu_1": 0.4089, "mu_2": 0.7643, "i_0": 0.279}
+
+
+def read_csv(path):
+    rows = list(csv.DictReader(open(path)))
+    if not rows:
+        return {}
+    return {k: np.array([float(r[k]) if r[k] != "" else np.nan for r in rows]) for k in rows[0]}
+
+
+def text(value):
+    return value.decode() if isinstance(value, bytes) else str(value)
+
+
+def main(sweep):
+    prefix = sweep[:-3] if sweep.endswith(".h5") else sweep
+    members = read_csv(prefix + ".members.csv")
+    points = read_csv(prefix + ".mu_i_points.csv")
+    creep = read_csv(prefix + ".creep_points.csv")
+    with h5py.File(sweep, "r") as f:
+        res = {k: float(f["results"][k][()]) for k in f["results"]}
+        extra = f["metadata"]["extra"] if "extra" in f["metadata"] else {}
+        cases = {}
+        for key in extra:
+            if key.startswith("case_"):
+                cases[int(key[5:])] = text(extra[key][()])
+    fig, (ax_mu, ax_creep, ax_hf, ax_ith) = plt.subplots(1, 4, figsize=(17, 4))
+    speeds = members["paper_speed_deg_per_s"]
+    colours = plt.cm.viridis(np.linspace(0, 0.9, max(len(speeds), 1)))
+    for m, colour in enumerate(colours):
+        sel = points.get("member", np.array([])) == m
+        if np.any(sel):
+            ax_mu.semilogx(points["inertial_number"][sel], points["friction_ratio"][sel], "o",
+                           color=colour, ms=4, label="%g°/s" % speeds[m])
+        sel = creep.get("member", np.array([])) == m
+        if np.any(sel):
+            ax_creep.plot(creep["delta_theta_deg"][sel], creep["friction_ratio"][sel], "s",
+                          color=colour, ms=4, label="%g°/s" % speeds[m])
+    i = np.logspace(-4, np.log10(0.3), 100)
+    ax_mu.semilogx(i, THESIS["mu_s"] + THESIS["b"] * i, "k-", lw=1, label="thesis linear")
+    ax_mu.semilogx(i, THESIS["mu_1"] + (THESIS["mu_2"] - THESIS["mu_1"]) / (1 + THESIS["i_0"] / i),
+                   "k--", lw=1, label="thesis non-linear")
+    if "mu_s" in res:
+        ax_mu.semilogx(i, res["mu_s"] + res["mu_i_slope_b"] * i, "r-", lw=1,
+                       label="sweep linear (%.3f + %.2f I)" % (res["mu_s"], res["mu_i_slope_b"]))
+    if "mu_1" in res:
+        ax_mu.semilogx(i, res["mu_1"] + (res["mu_2"] - res["mu_1"]) / (1 + THESIS["i_0"] / i),
+                       "r--", lw=1, label="sweep non-linear")
+    ax_mu.set_xlabel("I")
+    ax_mu.set_ylabel(r"$\mu$")
+    ax_mu.set_title("(a) z_surf ≤ z ≤ z_th")
+    ax_mu.legend(fontsize=6)
+    ax_creep.set_xlabel(r"$\delta\theta$ [deg]")
+    ax_creep.set_ylabel(r"$\mu$")
+    ax_creep.set_title("(a) creep: z_th < z ≤ z_3")
+    ax_creep.legend(fontsize=6)
+    for k in sorted(set(members["case"].astype(int))):
+        sel = (members["case"] == k) & np.isfinite(members["h_f_diameters"])
+        order = np.argsort(speeds[sel])
+        label = cases.get(k, "case %d" % k)
+        line, = ax_hf.semilogx(speeds[sel][order], members["h_f_diameters"][sel][order], "o-",
+                               label=label + r": $z_2 - z_{surf}$")
+        sel_th = (members["case"] == k) & np.isfinite(members["z_th_diameters"])
+        order_th = np.argsort(speeds[sel_th])
+        ax_hf.semilogx(speeds[sel_th][order_th],
+                       (members["z_th_diameters"] - members["z_surf_diameters"])[sel_th][order_th],
+                       "s--", color=line.get_color(), label=label + r": $z_{th} - z_{surf}$")
+        sel = (members["case"] == k) & np.isfinite(members["inertial_number_at_zth"])
+        order = np.argsort(speeds[sel])
+        ax_ith.loglog(speeds[sel][order], members["inertial_number_at_zth"][sel][order], "o-",
+                      label=label)
+    ax_hf.set_xlabel(r"thesis $\omega$ [°/s]")
+    ax_hf.set_ylabel(r"$h_f/\bar d$")
+    ax_hf.set_title("(b)")
+    ax_hf.legend(fontsize=6)
+    ax_ith.axhspan(1e-3, 1e-2, color="grey", alpha=0.2, label="thesis range")
+    ax_ith.set_xlabel(r"thesis $\omega$ [°/s]")
+    ax_ith.set_ylabel(r"$I_{th}$")
+    ax_ith.set_title("(c)")
+    ax_ith.legend(fontsize=6)
+    fig.tight_layout()
+    fig.savefig(prefix + ".fig3_5.png", dpi=120)
+    print("wrote %s.fig3_5.png" % prefix)
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 2:
+        sys.exit(__doc__)
+    main(sys.argv[1])
