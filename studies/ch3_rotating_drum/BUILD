@@ -69,7 +69,6 @@ cc_library(
     deps = [
         ":drum_observables",
         "//analysis/fit:least_squares",
-        "//analysis/fit:model_fits",
         "//analysis/table",
         "//granular/io:hdf5_reader",
         "@system_libs//:absl",

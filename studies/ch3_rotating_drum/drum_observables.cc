@@ -58,6 +58,29 @@ DepthProfile ProfileOf(const std::vector<WidthAverage>& rows, bool positive_only
 
 }  // namespace
 
+void AddMuIFitScalars(const std::vector<double>& inertial_number,
+                      const std::vector<double>& friction_ratio,
+                      std::map<std::string, double>* scalars) {
+  std::map<std::string, double>& s = *scalars;
+  const absl::StatusOr<analysis::LinearMuIFit> linear =
+      analysis::FitLinearMuI(inertial_number, friction_ratio);
+  const absl::StatusOr<analysis::NonLinearMuIFit> nonlinear =
+      analysis::FitNonLinearMuI(inertial_number, friction_ratio, {}, kThesisI0);
+  s["mu_i_fit_found"] = linear.ok() && nonlinear.ok() ? 1.0 : 0.0;
+  if (linear.ok()) {
+    s["mu_s"] = linear->mu_s.value;
+    s["mu_s_error"] = linear->mu_s.standard_error;
+    s["mu_i_slope_b"] = linear->b.value;
+    s["mu_i_slope_b_error"] = linear->b.standard_error;
+  }
+  if (nonlinear.ok()) {
+    s["mu_1"] = nonlinear->mu_1.value;
+    s["mu_1_error"] = nonlinear->mu_1.standard_error;
+    s["mu_2"] = nonlinear->mu_2.value;
+    s["mu_2_error"] = nonlinear->mu_2.standard_error;
+  }
+}
+
 absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const RunRecord& record) {
   DrumAnalysis out;
   std::map<std::string, double>& s = out.scalars;
@@ -357,22 +380,7 @@ absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const Run
     fit_mu.push_back(*friction[k].mean);
   }
   s["mu_i_fit_points"] = static_cast<double>(fit_i.size());
-  absl::StatusOr<analysis::LinearMuIFit> linear = analysis::FitLinearMuI(fit_i, fit_mu);
-  absl::StatusOr<analysis::NonLinearMuIFit> nonlinear =
-      analysis::FitNonLinearMuI(fit_i, fit_mu, {}, kThesisI0);
-  s["mu_i_fit_found"] = linear.ok() && nonlinear.ok() ? 1.0 : 0.0;
-  if (linear.ok()) {
-    s["mu_s"] = linear->mu_s.value;
-    s["mu_s_error"] = linear->mu_s.standard_error;
-    s["mu_i_slope_b"] = linear->b.value;
-    s["mu_i_slope_b_error"] = linear->b.standard_error;
-  }
-  if (nonlinear.ok()) {
-    s["mu_1"] = nonlinear->mu_1.value;
-    s["mu_1_error"] = nonlinear->mu_1.standard_error;
-    s["mu_2"] = nonlinear->mu_2.value;
-    s["mu_2_error"] = nonlinear->mu_2.standard_error;
-  }
+  AddMuIFitScalars(fit_i, fit_mu, &s);
   return out;
 }
 

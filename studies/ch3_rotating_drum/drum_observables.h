@@ -29,6 +29,7 @@
 
 #include <map>
 #include <string>
+#include <vector>
 
 #include "absl/status/statusor.h"
 #include "granular/sim/study_runner.h"
@@ -47,6 +48,13 @@ struct DrumAnalysis {
   std::string boxes_csv;     // every grid box: the μ(I), φ(I), δθ(I) point clouds
   std::string surface_csv;   // surface angle and height per sampling frame
 };
+
+// The μ(I) fits of step 7 on (I, μ) points, as scalars: mu_s, mu_i_slope_b (linear), mu_1, mu_2
+// (non-linear, I_0 = kThesisI0 fixed), each with "_error", and mu_i_fit_found (1 when both
+// fits succeed; a failed fit leaves its scalars out).
+void AddMuIFitScalars(const std::vector<double>& inertial_number,
+                      const std::vector<double>& friction_ratio,
+                      std::map<std::string, double>* scalars);
 
 // Fails when a required analysis parameter is missing, there are fewer than 4 sampling frames,
 // or the surface cannot be found; layer or fit failures only leave their scalars out (and set

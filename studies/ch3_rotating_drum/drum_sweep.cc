@@ -7,7 +7,6 @@
 
 #include "absl/strings/str_cat.h"
 #include "analysis/fit/least_squares.h"
-#include "analysis/fit/model_fits.h"
 #include "analysis/table/table.h"
 #include "granular/io/hdf5_reader.h"
 #include "studies/ch3_rotating_drum/drum_observables.h"
@@ -212,22 +211,7 @@ absl::StatusOr<DrumSweepAnalysis> AnalyseDrumSweep(const std::vector<DrumSweepMe
   s["mu_i_points"] = static_cast<double>(pooled_i.size());
   s["creep_points"] = static_cast<double>(creep_mu.size());
 
-  const absl::StatusOr<analysis::LinearMuIFit> linear = analysis::FitLinearMuI(pooled_i, pooled_mu);
-  const absl::StatusOr<analysis::NonLinearMuIFit> nonlinear =
-      analysis::FitNonLinearMuI(pooled_i, pooled_mu, {}, kThesisI0);
-  s["mu_i_fit_found"] = linear.ok() && nonlinear.ok() ? 1.0 : 0.0;
-  if (linear.ok()) {
-    s["mu_s"] = linear->mu_s.value;
-    s["mu_s_error"] = linear->mu_s.standard_error;
-    s["mu_i_slope_b"] = linear->b.value;
-    s["mu_i_slope_b_error"] = linear->b.standard_error;
-  }
-  if (nonlinear.ok()) {
-    s["mu_1"] = nonlinear->mu_1.value;
-    s["mu_1_error"] = nonlinear->mu_1.standard_error;
-    s["mu_2"] = nonlinear->mu_2.value;
-    s["mu_2_error"] = nonlinear->mu_2.standard_error;
-  }
+  AddMuIFitScalars(pooled_i, pooled_mu, &s);
   if (!pooled_i.empty()) {
     double i_min = pooled_i.front(), i_max = pooled_i.front();
     for (double i : pooled_i) {

@@ -204,3 +204,12 @@ sh_test(
     srcs = ["blind_ci_test.sh"],
     data = [":blind_suite"] + glob(["configs/*.pbtxt", "models/*.pbtxt"]),
 )
+
+# The same on the drum model (the suite's second study): drum_a (side-wall friction) and drum_c
+# (null), truths generated inside the test, clean cache.
+sh_test(
+    name = "blind_drum_ci_test",
+    size = "large",
+    srcs = ["blind_drum_ci_test.sh"],
+    data = [":blind_suite"] + glob(["configs/*.pbtxt", "models/*.pbtxt"]),
+)

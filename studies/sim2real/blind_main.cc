@@ -35,7 +35,8 @@ ABSL_FLAG(std::string, cache_dir, "", "Run cache. Default: <workspace>/out/sim2r
 ABSL_FLAG(int, threads, 1, "OpenMP threads per run.");
 ABSL_FLAG(bool, verbose, false, "Per-run lines and each case's full report.");
 ABSL_FLAG(std::string, report_dir, "", "Write each case's report and result here.");
-ABSL_FLAG(bool, require_pass, false, "Exit 1 unless every scored case is right (for tests).");
+ABSL_FLAG(bool, require_pass, false, "Exit 1 unless every scored case is right (for tests): each "
+          "effect case named and its validation gap shrunk by >= 70 %, each null case no gap.");
 ABSL_FLAG(std::string, blind_dir, "",
           "Where --generate writes the cases and the scorer reads them. Default: the checked-in "
           "studies/sim2real/blind (a test generates its own truths into TEST_TMPDIR).");
@@ -49,6 +50,7 @@ constexpr uint64_t kTruthFirstSeed = 1001;    // the diagnosis uses seeds from 1
 constexpr double kNoiseFractionOfSeedSd = 0.5;
 constexpr double kSigmaFloorInDiameters = 0.02;  // for rows with no seed scatter (bare floor)
 constexpr double kRecoverySigmas = 2.0;
+constexpr double kGoalValidationShrink = 0.7;
 
 struct Recipe {
   const char* name;
@@ -376,6 +378,8 @@ absl::StatusOr<int> Score(const SimulatorOptions& sim_options) {
       const bool ok = r.verdict() == proto::DiagnosisResult::ONE_EFFECT && r.verdict_effect() == a.effect();
       top1 += ok;
       all_right &= ok;
+      // The issue's goal: a correctly named case also shrinks the validation gap by >= 70 %.
+      if (ok) all_right &= r.validation_shrink() >= kGoalValidationShrink;
       if (ok) {
         min_shrink = std::min(min_shrink, r.validation_shrink());
         for (const auto& cand : r.candidates()) {
