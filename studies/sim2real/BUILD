@@ -201,6 +201,9 @@ cc_binary(
 sh_test(
     name = "blind_ci_test",
     size = "large",
+    # Hundreds of short runs on one thread: 6-12 min here, more on a loaded CI machine; the
+    # large size's 900 s would turn a slow machine into a failure.
+    timeout = "eternal",
     srcs = ["blind_ci_test.sh"],
     data = [":blind_suite"] + glob(["configs/*.pbtxt", "models/*.pbtxt"]),
 )
@@ -210,6 +213,9 @@ sh_test(
 sh_test(
     name = "blind_drum_ci_test",
     size = "large",
+    # Hundreds of short runs on one thread: 6-12 min here, more on a loaded CI machine; the
+    # large size's 900 s would turn a slow machine into a failure.
+    timeout = "eternal",
     srcs = ["blind_drum_ci_test.sh"],
     data = [":blind_suite"] + glob(["configs/*.pbtxt", "models/*.pbtxt"]),
 )
