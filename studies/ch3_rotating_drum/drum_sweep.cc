@@ -143,6 +143,10 @@ absl::StatusOr<DrumSweepAnalysis> AnalyseDrumSweep(const std::vector<DrumSweepMe
       return absl::InvalidArgumentError(
           absl::StrCat("drum sweep: member '", member.label, "' given twice"));
     }
+    if (!Scalar(member, "paper_speed_deg_per_s").has_value()) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "drum sweep: member '", member.label, "' lacks the scalar paper_speed_deg_per_s"));
+    }
   }
   DrumSweepAnalysis out;
   std::map<std::string, double>& s = out.scalars;
@@ -188,7 +192,7 @@ absl::StatusOr<DrumSweepAnalysis> AnalyseDrumSweep(const std::vector<DrumSweepMe
         ++creep_points;
       }
     }
-    const double speed = member.scalars.at("paper_speed_deg_per_s");
+    const double speed = *Scalar(member, "paper_speed_deg_per_s");
     const std::optional<double> h_f = Scalar(member, "h_f_diameters");
     const std::optional<double> i_th = Scalar(member, "inertial_number_at_zth");
     if (layers && speed > 0.0) {

@@ -69,8 +69,9 @@ absl::StatusOr<std::vector<DrumProfileRow>> ParseDrumProfiles(const std::string&
 // names the missing file; InvalidArgument a run whose results lack paper_speed_deg_per_s.
 absl::StatusOr<DrumSweepMember> LoadDrumSweepMember(const std::string& run_path);
 
-// Fails with InvalidArgument for no members or two members with the same label; the fits'
-// scalars are left out (and mu_i_fit_found / creep_fit_found = 0) when too few points exist.
+// Fails with InvalidArgument for no members, two members with the same label, or a member
+// without a finite paper_speed_deg_per_s; the fits' scalars are left out (and mu_i_fit_found /
+// creep_fit_found = 0) when too few points exist.
 absl::StatusOr<DrumSweepAnalysis> AnalyseDrumSweep(const std::vector<DrumSweepMember>& members);
 
 }  // namespace granular

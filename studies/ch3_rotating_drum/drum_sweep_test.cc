@@ -102,6 +102,11 @@ TEST(DrumSweepTest, RejectsNoMembersAndDuplicates) {
   const absl::Status twice = AnalyseDrumSweep({m, m}).status();
   EXPECT_EQ(twice.code(), absl::StatusCode::kInvalidArgument);
   EXPECT_NE(twice.message().find("drum_periodic_w05.73_ci"), std::string::npos) << twice;
+  DrumSweepMember no_speed = m;
+  no_speed.scalars.erase("paper_speed_deg_per_s");
+  const absl::Status speed = AnalyseDrumSweep({no_speed}).status();
+  EXPECT_EQ(speed.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(speed.message().find("paper_speed_deg_per_s"), std::string::npos) << speed;
 }
 
 TEST(DrumSweepTest, ParsesTheStudyProfileTableAndNamesBadRows) {
