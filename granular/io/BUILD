@@ -83,6 +83,7 @@ cc_library(
     srcs = ["hdf5_writer.cc"],
     hdrs = ["hdf5_writer.h"],
     deps = [
+        ":atomic_file",
         ":hdf5_layout",
         ":hdf5_util",
         ":run_metadata",

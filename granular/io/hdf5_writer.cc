@@ -4,7 +4,6 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <set>
@@ -18,6 +17,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "granular/common/status_macros.h"
+#include "granular/io/atomic_file.h"
 #include "granular/io/internal/hdf5_layout.h"
 #include "granular/io/internal/hdf5_util.h"
 #include "granular/io/run_metadata.h"
@@ -186,24 +186,6 @@ void AppendValue(H5::DataSet& dataset, hsize_t length, double value) {
   file_space.selectHyperslab(H5S_SELECT_SET, &count, &length);
   const H5::DataSpace memory_space(1, &count);
   dataset.write(&value, H5::PredType::NATIVE_DOUBLE, memory_space, file_space);
-}
-
-absl::Status WriteTextFileAtomically(const std::string& path, const std::string& text) {
-  const std::string tmp_path = path + kTmpSuffix;
-  {
-    std::ofstream out(tmp_path, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.close();
-    if (!out) {
-      std::remove(tmp_path.c_str());
-      return absl::InternalError(absl::StrCat("cannot write ", tmp_path));
-    }
-  }
-  if (std::rename(tmp_path.c_str(), path.c_str()) != 0) {
-    std::remove(tmp_path.c_str());
-    return absl::InternalError(absl::StrCat("cannot rename ", tmp_path, " to ", path));
-  }
-  return absl::OkStatus();
 }
 
 }  // namespace
@@ -428,7 +410,7 @@ absl::Status RunWriter::Finish() {
   }
   const std::string h5_name = std::filesystem::path(impl_->final_path).filename().string();
   absl::Status status =
-      WriteTextFileAtomically(impl_->xdmf_path, XdmfForParticleFrames(h5_name, impl_->frames));
+      WriteFileAtomically(impl_->xdmf_path, XdmfForParticleFrames(h5_name, impl_->frames));
   if (!status.ok()) return impl_->Fail(status);
   if (std::rename(impl_->tmp_path.c_str(), impl_->final_path.c_str()) != 0) {
     std::remove(impl_->xdmf_path.c_str());

@@ -4,7 +4,6 @@
 // The study (and its analysis_parameters) come from the run file's embedded config unless
 // --config is given, so analysis settings can be changed after the fact.
 #include <cstdio>
-#include <fstream>
 #include <string>
 
 #include "absl/flags/flag.h"

@@ -193,29 +193,30 @@ cc_binary(
     ],
 )
 
-# The ci subset of the blind suite: one effect case and one null case of the slab model. The test
-# generates its truths itself (blind --generate into TEST_TMPDIR) and simulates from a clean cache
-# (TEST_TMPDIR/cache), so it is deterministic and cannot read runs of an older engine. slab_b
-# (side-wall friction) is the case the narrow channel alone could not tell from base friction and
-# damping; the wide-channel calibration condition separates them (README, "Geometries").
+# The ci subsets of the blind suite: one effect case and one null case per study, through one
+# script (the cases are its argument). Each test generates its truths itself (blind --generate
+# into TEST_TMPDIR) and simulates from a clean cache (TEST_TMPDIR/cache), so it is deterministic
+# and cannot read runs of an older engine. Both get the eternal timeout: hundreds of short runs on
+# one thread take 6-14 min here, more on a loaded CI machine, and the large size's 900 s would
+# turn a slow machine into a failure.
+# Slab model: slab_b (side-wall friction) is the case the narrow channel alone could not tell from
+# base friction and damping; the wide-channel calibration condition separates them (README,
+# "Geometries"); slab_d is null.
 sh_test(
     name = "blind_ci_test",
     size = "large",
-    # Hundreds of short runs on one thread: 6-12 min here, more on a loaded CI machine; the
-    # large size's 900 s would turn a slow machine into a failure.
     timeout = "eternal",
     srcs = ["blind_ci_test.sh"],
+    args = ["slab_b,slab_d"],
     data = [":blind_suite"] + glob(["configs/*.pbtxt", "models/*.pbtxt"]),
 )
 
-# The same on the drum model (the suite's second study): drum_a (side-wall friction) and drum_c
-# (null), truths generated inside the test, clean cache.
+# Drum model (the suite's second study): drum_a (side-wall friction) and drum_c (null).
 sh_test(
     name = "blind_drum_ci_test",
     size = "large",
-    # Hundreds of short runs on one thread: 6-12 min here, more on a loaded CI machine; the
-    # large size's 900 s would turn a slow machine into a failure.
     timeout = "eternal",
-    srcs = ["blind_drum_ci_test.sh"],
+    srcs = ["blind_ci_test.sh"],
+    args = ["drum_a,drum_c"],
     data = [":blind_suite"] + glob(["configs/*.pbtxt", "models/*.pbtxt"]),
 )

@@ -378,9 +378,9 @@ absl::StatusOr<int> Score(const SimulatorOptions& sim_options) {
       const bool ok = r.verdict() == proto::DiagnosisResult::ONE_EFFECT && r.verdict_effect() == a.effect();
       top1 += ok;
       all_right &= ok;
-      // The goal: a correctly named case also shrinks the validation gap by >= 70 %.
-      if (ok) all_right &= r.validation_shrink() >= kGoalValidationShrink;
       if (ok) {
+        // The goal: a correctly named case also shrinks the validation gap by >= 70 %.
+        all_right &= r.validation_shrink() >= kGoalValidationShrink;
         min_shrink = std::min(min_shrink, r.validation_shrink());
         for (const auto& cand : r.candidates()) {
           if (cand.effect() != a.effect()) continue;

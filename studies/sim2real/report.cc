@@ -1,7 +1,6 @@
 #include "studies/sim2real/report.h"
 
 #include <cmath>
-#include <fstream>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
