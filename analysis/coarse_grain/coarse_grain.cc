@@ -44,12 +44,14 @@ std::optional<Eigen::Vector3d> Derivative(const std::vector<std::optional<Eigen:
   return std::nullopt;
 }
 
-// θ_c and θ_f in the flow plane and their folded misalignment δθ (§3.3), the rule shared by the
-// time-averaged tensors and each snapshot's own; each absent when its tensor is degenerate.
+// θ_c and θ_f in the flow plane and their folded misalignment δθ (§3.3), plus δθ between the 3D
+// major axes: the rules shared by the time-averaged tensors and each snapshot's own; each absent
+// when its tensor is degenerate.
 struct FlowPlaneAngles {
   std::optional<double> theta_c;
   std::optional<double> theta_f;
   std::optional<double> misalignment;
+  std::optional<double> misalignment_3d;
 };
 
 FlowPlaneAngles AnglesInFlowPlane(const FabricTensors& fabric, const CoarseGrainOptions& options) {
@@ -61,6 +63,7 @@ FlowPlaneAngles AnglesInFlowPlane(const FabricTensors& fabric, const CoarseGrain
   if (angles.theta_c.has_value() && angles.theta_f.has_value()) {
     angles.misalignment = FoldedMisalignment(*angles.theta_c, *angles.theta_f);
   }
+  angles.misalignment_3d = MajorAxisMisalignment(fabric, options.degeneracy_tolerance);
   return angles;
 }
 
@@ -207,10 +210,15 @@ absl::Status CoarseGrainAccumulator::Add(const Snapshot& snapshot) {
     if (snapshot_fabric[b].contact_count == 0) continue;
     const absl::StatusOr<FabricTensors> fabric = snapshot_fabric[b].Finish();
     if (!fabric.ok()) continue;
-    const std::optional<double> misalignment = AnglesInFlowPlane(*fabric, options_).misalignment;
-    if (!misalignment.has_value()) continue;
-    sums_[b].snapshot_misalignment_sum += *misalignment;
-    ++sums_[b].snapshot_misalignment_count;
+    const FlowPlaneAngles angles = AnglesInFlowPlane(*fabric, options_);
+    if (angles.misalignment.has_value()) {
+      sums_[b].snapshot_misalignment_sum += *angles.misalignment;
+      ++sums_[b].snapshot_misalignment_count;
+    }
+    if (angles.misalignment_3d.has_value()) {
+      sums_[b].snapshot_misalignment_3d_sum += *angles.misalignment_3d;
+      ++sums_[b].snapshot_misalignment_3d_count;
+    }
   }
   ++snapshot_count_;
   return absl::OkStatus();
@@ -261,9 +269,14 @@ absl::StatusOr<CoarseGrainedFields> CoarseGrainAccumulator::Finish() const {
           box.theta_c = angles.theta_c;
           box.theta_f = angles.theta_f;
           box.misalignment = angles.misalignment;
+          box.misalignment_3d = angles.misalignment_3d;
           if (sums.snapshot_misalignment_count > 0) {
             box.misalignment_per_snapshot =
                 sums.snapshot_misalignment_sum / sums.snapshot_misalignment_count;
+          }
+          if (sums.snapshot_misalignment_3d_count > 0) {
+            box.misalignment_3d_per_snapshot =
+                sums.snapshot_misalignment_3d_sum / sums.snapshot_misalignment_3d_count;
           }
         }
       }

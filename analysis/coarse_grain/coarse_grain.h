@@ -94,10 +94,15 @@ struct BoxFields {
   std::optional<double> theta_c, theta_f;      // [rad] in [0, π), flow plane
   std::optional<double> misalignment;          // δθ [rad] in [0, π/2]
   // δθ of each snapshot's own χ^c, χ^f in the box, averaged over the snapshots that define it
-  // [rad]. The thesis does not say whether its δθ comes from time-averaged tensors (the field
-  // above) or from averaged per-frame angles; with few contacts per box and frame the latter
-  // carries a positive bias (|θ_c − θ_f| of noisy angles), so both are kept.
+  // [rad]: §3.3 averages "instantaneous" coarse-grained values in time. With few contacts per
+  // box and frame it exceeds the δθ of the time-averaged tensors (the field above), since each
+  // frame's axes scatter and |θ_c − θ_f| cannot be negative, so both are kept.
   std::optional<double> misalignment_per_snapshot;
+  // The same two rules with δθ between the 3D major axes of χ^c and χ^f (MajorAxisMisalignment)
+  // instead of their flow-plane restrictions: §3.4 names no plane, and out-of-plane scatter of
+  // a frame's axes adds to this one only.
+  std::optional<double> misalignment_3d;               // [rad] in [0, π/2]
+  std::optional<double> misalignment_3d_per_snapshot;  // [rad]
 };
 
 struct CoarseGrainedFields {
@@ -130,6 +135,8 @@ class CoarseGrainAccumulator {
     FabricAccumulator fabric;
     double snapshot_misalignment_sum = 0.0;  // Σ over snapshots of that snapshot's δθ [rad]
     int snapshot_misalignment_count = 0;
+    double snapshot_misalignment_3d_sum = 0.0;  // the same for the 3D-axis δθ
+    int snapshot_misalignment_3d_count = 0;
   };
   CoarseGrainAccumulator(const CoarseGrainGrid& grid, const CoarseGrainOptions& options)
       : grid_(grid), options_(options), sums_(grid.x_values.size() * grid.z_values.size()) {}

@@ -168,6 +168,10 @@ TEST(CoarseGrainTest, PerSnapshotMisalignmentAveragesEachFramesAngle) {
   ASSERT_TRUE(box.misalignment.has_value() && box.misalignment_per_snapshot.has_value());
   EXPECT_NEAR(*box.misalignment, 0.0, 1e-12);
   EXPECT_NEAR(*box.misalignment_per_snapshot, 15.0 * kDegreesToRadians, 1e-12);
+  // Every normal lies in the y-z flow plane, so the 3D axes do too and give the same angles.
+  ASSERT_TRUE(box.misalignment_3d.has_value() && box.misalignment_3d_per_snapshot.has_value());
+  EXPECT_NEAR(*box.misalignment_3d, 0.0, 1e-7);
+  EXPECT_NEAR(*box.misalignment_3d_per_snapshot, 15.0 * kDegreesToRadians, 1e-7);
 }
 
 TEST(CoarseGrainTest, SimpleShearInARotatedFrameGivesBackItsRate) {

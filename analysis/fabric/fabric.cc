@@ -116,6 +116,16 @@ double AxisMisalignment(const Eigen::Vector3d& axis_a, const Eigen::Vector3d& ax
   return std::acos(std::min(1.0, cosine));
 }
 
+std::optional<double> MajorAxisMisalignment(const FabricTensors& fabric,
+                                            double degeneracy_tolerance) {
+  const PrincipalAxes contact_axes = ComputePrincipalAxes(fabric.chi_c, degeneracy_tolerance);
+  const PrincipalAxes force_axes = ComputePrincipalAxes(fabric.chi_f, degeneracy_tolerance);
+  if (!contact_axes.major_direction.has_value() || !force_axes.major_direction.has_value()) {
+    return std::nullopt;
+  }
+  return AxisMisalignment(*contact_axes.major_direction, *force_axes.major_direction);
+}
+
 absl::StatusOr<double> EigenvalueAnisotropy(const Eigen::Matrix3d& tensor) {
   const PrincipalAxes axes = ComputePrincipalAxes(tensor);
   const double sum = axes.eigenvalues[2] + axes.eigenvalues[0];

@@ -85,6 +85,13 @@ double FoldedMisalignment(double theta_c, double theta_f);
 // Misalignment [rad] between two 3D axes (unit or not): acos(|a·b|/(|a||b|)) in [0, π/2].
 double AxisMisalignment(const Eigen::Vector3d& axis_a, const Eigen::Vector3d& axis_b);
 
+// δθ read in 3D: the misalignment [rad] in [0, π/2] between the major principal axes of χ^c and
+// χ^f themselves, not of their flow-plane restrictions. §3.4 calls θ_c, θ_f "the major principle
+// direction" of each tensor without naming a plane; an axis that leaves the flow plane adds to
+// this angle and not to the in-plane one. Absent when either tensor has no major direction.
+std::optional<double> MajorAxisMisalignment(const FabricTensors& fabric,
+                                            double degeneracy_tolerance = kDefaultDegeneracyTolerance);
+
 // Anisotropy a = (λ3 − λ1)/(λ3 + λ1) from the extreme eigenvalues (Appendix C.4), in [0, 1].
 // Fails if λ3 + λ1 <= 0.
 absl::StatusOr<double> EigenvalueAnisotropy(const Eigen::Matrix3d& tensor);

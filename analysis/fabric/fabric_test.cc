@@ -120,6 +120,27 @@ TEST(FabricTest, InPlaneAnglesAndFoldedMisalignment) {
   }
 }
 
+// The x-z set with θ_c = 0°, θ_f = 20°: both major axes lie in the x-z plane, 20° apart. Seen in
+// the x-y plane both restrictions have their major axis along x (δθ = 0 there), while the 3D
+// axes stay 20° apart; an isotropic χ^c has no axis and so no 3D misalignment.
+TEST(FabricTest, MajorAxisMisalignmentSeesTiltsOutOfTheFlowPlane) {
+  const InPlaneFixture fixture = MakeInPlaneSet(0.0, 20.0 * kDegreesToRadians);
+  const FabricTensors fabric = ComputeFabric(fixture.normals, fixture.forces).value();
+  const std::optional<double> spatial = MajorAxisMisalignment(fabric);
+  ASSERT_TRUE(spatial.has_value());
+  EXPECT_NEAR(*spatial / kDegreesToRadians, 20.0, 1e-9);
+  const std::optional<double> theta_c =
+      MajorAngleInPlane(fabric.chi_c, Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY());
+  const std::optional<double> theta_f =
+      MajorAngleInPlane(fabric.chi_f, Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY());
+  ASSERT_TRUE(theta_c.has_value() && theta_f.has_value());
+  EXPECT_NEAR(FoldedMisalignment(*theta_c, *theta_f), 0.0, kRoundOff);
+
+  FabricTensors isotropic_contacts = fabric;
+  isotropic_contacts.chi_c = Eigen::Matrix3d::Identity() / 3.0;
+  EXPECT_FALSE(MajorAxisMisalignment(isotropic_contacts).has_value());
+}
+
 TEST(FabricTest, FoldedMisalignmentIsSymmetricAndBounded) {
   EXPECT_NEAR(FoldedMisalignment(0.1, 0.1 + kPi), 0.0, kRoundOff);
   EXPECT_NEAR(FoldedMisalignment(0.0, 0.75 * kPi), 0.25 * kPi, kRoundOff);

@@ -48,6 +48,7 @@ cc_binary(
         "//granular/common:status_macros",
         "//granular/io:atomic_file",
         "//granular/io:hdf5_reader",
+        "//granular/io:hdf5_writer",
         "//granular/sim:study_config",
         "@system_libs//:absl",
     ],

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "Eigen/Geometry"
@@ -239,16 +240,20 @@ absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const Run
 
   auto average = [&](auto field) { return analysis::WidthAveraged(*fields, field); };
   const std::vector<WidthAverage> speed = average([](const BoxFields& b) { return b.speed; });
+  auto in_degrees = [](const std::optional<double>& radians) -> std::optional<double> {
+    if (!radians.has_value()) return std::nullopt;
+    return *radians / kDegreesToRadians;
+  };
+  // δθ by the thesis's rule (see the header): the 3D-axis misalignment of each frame's tensors,
+  // averaged over frames. The other readings are reported beside it.
   const std::vector<WidthAverage> misalignment =
-      average([](const BoxFields& b) -> std::optional<double> {
-        if (!b.misalignment.has_value()) return std::nullopt;
-        return *b.misalignment / kDegreesToRadians;
-      });
-  const std::vector<WidthAverage> misalignment_per_snapshot =
-      average([](const BoxFields& b) -> std::optional<double> {
-        if (!b.misalignment_per_snapshot.has_value()) return std::nullopt;
-        return *b.misalignment_per_snapshot / kDegreesToRadians;
-      });
+      average([&](const BoxFields& b) { return in_degrees(b.misalignment_3d_per_snapshot); });
+  const std::vector<WidthAverage> misalignment_flow_plane =
+      average([&](const BoxFields& b) { return in_degrees(b.misalignment); });
+  const std::vector<WidthAverage> misalignment_flow_plane_per_snapshot =
+      average([&](const BoxFields& b) { return in_degrees(b.misalignment_per_snapshot); });
+  const std::vector<WidthAverage> misalignment_3d_time_averaged =
+      average([&](const BoxFields& b) { return in_degrees(b.misalignment_3d); });
   const std::vector<WidthAverage> inertial =
       average([](const BoxFields& b) { return b.inertial_number; });
   const std::vector<WidthAverage> friction =
@@ -269,7 +274,8 @@ absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const Run
       {"z_over_d", "speed_over_sqrt_gd", "speed_spread", "delta_theta_deg", "delta_theta_spread_deg",
        "local_deformation", "inertial_number", "inertial_number_spread", "friction_ratio",
        "friction_ratio_spread", "volume_fraction", "pressure_pa", "coordination_number",
-       "velocity_fluctuation_over_sqrt_gd", "delta_theta_per_snapshot_deg"});
+       "velocity_fluctuation_over_sqrt_gd", "delta_theta_flow_plane_deg",
+       "delta_theta_flow_plane_per_snapshot_deg", "delta_theta_3d_time_averaged_deg"});
   auto opt_scaled = [](const std::optional<double>& v, double scale) -> std::optional<double> {
     if (!v.has_value()) return std::nullopt;
     return *v / scale;
@@ -281,7 +287,9 @@ absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const Run
                      inertial[k].spread, friction[k].mean, friction[k].spread, fraction[k].mean,
                      pressure[k].mean, coordination[k].mean,
                      opt_scaled(fluctuation[k].mean, velocity_scale),
-                     misalignment_per_snapshot[k].mean});
+                     misalignment_flow_plane[k].mean,
+                     misalignment_flow_plane_per_snapshot[k].mean,
+                     misalignment_3d_time_averaged[k].mean});
   }
   out.profiles_csv = profiles.ToCsv();
   analysis::Table boxes({"x_over_d", "z_over_d", "inertial_number", "friction_ratio",
@@ -289,7 +297,7 @@ absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const Run
                          "local_deformation", "pressure_pa"});
   for (const BoxFields& b : fields->boxes) {
     boxes.AddRow({b.x / d, b.z / d, b.inertial_number, b.friction_ratio, b.volume_fraction,
-                  opt_scaled(b.misalignment, kDegreesToRadians), opt_scaled(b.speed, velocity_scale),
+                  in_degrees(b.misalignment_3d_per_snapshot), opt_scaled(b.speed, velocity_scale),
                   b.local_deformation, b.pressure});
   }
   out.boxes_csv = boxes.ToCsv();
@@ -336,20 +344,24 @@ absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const Run
     s["z_2_diameters"] = layers->misalignment.z_2 / d;
     s["z_3_diameters"] = layers->misalignment.z_3 / d;
     s["delta_theta_plateau_deg"] = layers->misalignment.plateau_misalignment;
-    // The same layer, δθ from each frame's own tensors (BoxFields::misalignment_per_snapshot).
-    double plateau_sum = 0.0;
-    int plateau_count = 0;
-    for (const WidthAverage& w : misalignment_per_snapshot) {
-      if (!w.mean.has_value() || w.z < layers->misalignment.z_1 ||
-          w.z > layers->misalignment.z_2) {
-        continue;
+    // The same layer read with the other δθ rules (BoxFields: flow plane, time-averaged tensors).
+    auto plateau_mean = [&](const std::vector<WidthAverage>& profile, const std::string& key) {
+      double sum = 0.0;
+      int count = 0;
+      for (const WidthAverage& w : profile) {
+        if (!w.mean.has_value() || w.z < layers->misalignment.z_1 ||
+            w.z > layers->misalignment.z_2) {
+          continue;
+        }
+        sum += *w.mean;
+        ++count;
       }
-      plateau_sum += *w.mean;
-      ++plateau_count;
-    }
-    if (plateau_count > 0) {
-      s["delta_theta_plateau_per_snapshot_deg"] = plateau_sum / plateau_count;
-    }
+      if (count > 0) s[key] = sum / count;
+    };
+    plateau_mean(misalignment_flow_plane, "delta_theta_plateau_flow_plane_deg");
+    plateau_mean(misalignment_flow_plane_per_snapshot,
+                 "delta_theta_plateau_flow_plane_per_snapshot_deg");
+    plateau_mean(misalignment_3d_time_averaged, "delta_theta_plateau_3d_time_averaged_deg");
     s["z_th_diameters"] = layers->velocity.z_th / d;
     s["velocity_decay_length_diameters"] = layers->velocity.decay_length / d;
     s["velocity_fit_points"] = layers->velocity.point_count;

@@ -18,6 +18,15 @@
 //  5. Coarse-grained fields on the §3.3 grid (analysis/coarse_grain): x from grid_x_first to
 //     grid_x_last, z from −grid_depth_above_axis to grid_max_depth (all in d̄, step d̄), boxes
 //     2 d̄ × box_length_y × 2 d̄; drum-width averages.
+//     δθ RULE: in each box and sampling frame, the angle between the 3D major principal axes of
+//     that frame's χ^c and χ^f (analysis/fabric: MajorAxisMisalignment), averaged over the frames.
+//     This is the thesis's text read literally: θ_c, θ_f are "the major principle direction" of
+//     each tensor (§3.4, no plane named; δθ in [0°, 90°]) and "the values of all fields ... are
+//     the temporal average of instantaneous ones computed via spatial coarse-graining within each
+//     box" (§3.3). It carries each frame's scatter of the axes, so it depends on the contacts per
+//     box and frame (README: box-length check). Reported beside it (profiles and plateau means
+//     over the same z_1..z_2): the flow-plane angles of the time-averaged tensors, of each frame's,
+//     and the 3D axes of the time-averaged tensors.
 //  6. Layers (analysis/layers: AnalyseLayers) on the profiles below z_surf (φ = ½ max φ):
 //     z_surf, z_1, z_2, z_3, δθ plateau, z_th, λ (the |v| fit starts at z_surf, not z_1),
 //     h_f, I(z_1), I_th.

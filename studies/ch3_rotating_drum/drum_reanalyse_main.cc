@@ -1,8 +1,11 @@
 // Re-runs the drum analysis (drum_observables.h) on a finished run file, without simulating:
 //   bazel run //studies/ch3_rotating_drum:drum_reanalyse -- --run=/abs/out/run.h5 \
 //       [--config=/abs/other_analysis.pbtxt] [--tables_prefix=/abs/out/run]
+//       [--output_run=/abs/out/new.h5]
 // The study (and its analysis_parameters) come from the run file's embedded config unless
-// --config is given, so analysis settings can be changed after the fact.
+// --config is given, so analysis settings can be changed after the fact. --output_run writes
+// a frame-less run file (the source's metadata, the new /results) with the tables beside it,
+// which drum_sweep takes as a member like a simulated run; the source file is never modified.
 #include <cstdio>
 #include <string>
 
@@ -13,6 +16,7 @@
 #include "granular/common/status_macros.h"
 #include "granular/io/atomic_file.h"
 #include "granular/io/hdf5_reader.h"
+#include "granular/io/hdf5_writer.h"
 #include "granular/sim/study_config.h"
 #include "studies/ch3_rotating_drum/drum_observables.h"
 
@@ -20,11 +24,21 @@ ABSL_FLAG(std::string, run, "", "Run file (.h5) written by //studies/ch3_rotatin
 ABSL_FLAG(std::string, config, "", "Study config to take the analysis parameters from; default: "
                                    "the config embedded in the run file.");
 ABSL_FLAG(std::string, tables_prefix, "", "Write <prefix>.profiles.csv, .boxes.csv, .surface.csv.");
+ABSL_FLAG(std::string, output_run, "",
+          "Write a frame-less run file (.h5, absolute; not the --run file) with the source's "
+          "metadata and the new /results; the tables go beside it unless --tables_prefix is set.");
 
 namespace granular {
 namespace {
 
 absl::Status Reanalyse() {
+  const std::string output_run = absl::GetFlag(FLAGS_output_run);
+  if (!output_run.empty() &&
+      (output_run.size() <= 3 || output_run.substr(output_run.size() - 3) != ".h5" ||
+       output_run == absl::GetFlag(FLAGS_run))) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--output_run = '", output_run, "': must end in .h5 and differ from --run"));
+  }
   ASSIGN_OR_RETURN(RunReader reader, RunReader::Open(absl::GetFlag(FLAGS_run)));
   proto::Study study;
   if (absl::GetFlag(FLAGS_config).empty()) {
@@ -56,7 +70,10 @@ absl::Status Reanalyse() {
   for (const auto& [name, value] : analysis.scalars) {
     std::printf("  %-40s %.6g\n", name.c_str(), value);
   }
-  const std::string prefix = absl::GetFlag(FLAGS_tables_prefix);
+  std::string prefix = absl::GetFlag(FLAGS_tables_prefix);
+  if (prefix.empty() && !output_run.empty()) {
+    prefix = output_run.substr(0, output_run.size() - 3);
+  }
   if (!prefix.empty()) {
     for (const auto& [suffix, text] :
          {std::pair<std::string, const std::string*>{"profiles.csv", &analysis.profiles_csv},
@@ -64,6 +81,17 @@ absl::Status Reanalyse() {
           {"surface.csv", &analysis.surface_csv}}) {
       RETURN_IF_ERROR(WriteFileAtomically(absl::StrCat(prefix, ".", suffix), *text));
     }
+  }
+  if (!output_run.empty()) {
+    RunMetadata metadata = reader.metadata();
+    metadata.extra["reanalysed_from"] = absl::GetFlag(FLAGS_run);
+    if (!absl::GetFlag(FLAGS_config).empty()) {
+      metadata.extra["analysis_config"] = absl::GetFlag(FLAGS_config);
+    }
+    ASSIGN_OR_RETURN(RunWriter writer, RunWriter::Create(output_run, metadata));
+    RETURN_IF_ERROR(writer.WriteScalarResults(analysis.scalars));
+    RETURN_IF_ERROR(writer.Finish());
+    std::printf("wrote %s\n", output_run.c_str());
   }
   return absl::OkStatus();
 }

@@ -57,19 +57,26 @@ void PrintComparison(const DrumSweepAnalysis& sweep) {
               "negative", get("creep_mu_per_delta_theta_deg"),
               get("creep_mu_per_delta_theta_deg_error"), get("creep_mu_delta_theta_correlation"),
               get("creep_points"));
+  // A slope needs three speeds of the case (AddSlope); with fewer it is absent, and saying so
+  // reads better than "nan +- nan".
+  auto print_slope = [&](const std::string& quantity, const char* thesis, const std::string& key,
+                         const char* unit) {
+    if (!s.count(key)) {
+      std::printf("  %-22s %-20s not fitted (needs >= 3 distinct speeds of this case)\n", quantity.c_str(),
+                  thesis);
+      return;
+    }
+    std::printf("  %-22s %-20s %.3g +- %.2g %s per decade of speed\n", quantity.c_str(), thesis,
+                get(key), get(absl::StrCat(key, "_error")), unit);
+  };
   for (size_t k = 0; k < sweep.case_labels.size(); ++k) {
-    std::printf("  %-22s %-20s %.3g +- %.2g d per decade of speed\n",
-                absl::StrCat("h_f, ", sweep.case_labels[k]).c_str(), "rises with speed",
-                get(absl::StrCat("case", k, "_h_f_diameters_per_speed_decade")),
-                get(absl::StrCat("case", k, "_h_f_diameters_per_speed_decade_error")));
-    std::printf("  %-22s %-20s %.3g +- %.2g d per decade of speed\n",
-                absl::StrCat("z_th, ", sweep.case_labels[k]).c_str(), "(z_2 = z_th)",
-                get(absl::StrCat("case", k, "_z_th_diameters_per_speed_decade")),
-                get(absl::StrCat("case", k, "_z_th_diameters_per_speed_decade_error")));
-    std::printf("  %-22s %-20s %.3g +- %.2g decades per decade of speed\n",
-                absl::StrCat("log10 I_th, ", sweep.case_labels[k]).c_str(), "rises with speed",
-                get(absl::StrCat("case", k, "_log10_i_th_per_speed_decade")),
-                get(absl::StrCat("case", k, "_log10_i_th_per_speed_decade_error")));
+    const std::string& label = sweep.case_labels[k];
+    print_slope(absl::StrCat("h_f, ", label), "rises with speed",
+                absl::StrCat("case", k, "_h_f_diameters_per_speed_decade"), "d");
+    print_slope(absl::StrCat("z_th, ", label), "(z_2 = z_th)",
+                absl::StrCat("case", k, "_z_th_diameters_per_speed_decade"), "d");
+    print_slope(absl::StrCat("log10 I_th, ", label), "rises with speed",
+                absl::StrCat("case", k, "_log10_i_th_per_speed_decade"), "decades");
   }
 }
 

@@ -38,9 +38,17 @@ def main(run):
         top.semilogy(zz, prof["speed_over_sqrt_gd"][i0] * np.exp(-(zz - z[i0]) / lam), "k-")
     top.set_ylabel(r"$|v|/\sqrt{g\bar d}$")
     bottom.errorbar(z, prof["delta_theta_deg"], yerr=prof["delta_theta_spread_deg"], fmt="o",
-                    color="tab:blue", ms=4, label=r"$\delta\theta$ [deg]")
+                    color="tab:blue", ms=4, label=r"3D axes, per frame (thesis rule)")
+    if "delta_theta_flow_plane_deg" in prof:
+        bottom.plot(z, prof["delta_theta_flow_plane_deg"], "^", color="tab:cyan", ms=3,
+                    label="flow plane, time-averaged tensors")
     twin = bottom.twinx()
-    twin.semilogy(z, prof["local_deformation"], "s", color="tab:green", ms=3)
+    twin.semilogy(z, prof["local_deformation"], "s", color="tab:green", ms=3,
+                  label=r"$|\dot\gamma^d|/2\Omega$")
+    # On the twin axes, which are drawn last, so no data point covers the legend.
+    handles = bottom.get_legend_handles_labels()[0] + twin.get_legend_handles_labels()[0]
+    twin.legend(handles, [h.get_label() for h in handles], fontsize=7, loc="upper center",
+                framealpha=0.9)
     twin.axhline(1.0, color="tab:green", lw=0.8)
     twin.set_ylabel(r"$|\dot\gamma^d|/2\Omega$", color="tab:green")
     bottom.set_ylabel(r"$\delta\theta$ [deg]", color="tab:blue")
