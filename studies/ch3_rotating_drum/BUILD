@@ -40,6 +40,19 @@ sh_test(
     data = ["make_configs.py"] + glob(["configs/*.pbtxt"]),
 )
 
+cc_test(
+    name = "drum_observables_test",
+    size = "small",
+    srcs = ["drum_observables_test.cc"],
+    data = ["configs/drum_periodic_w33.69_ci.pbtxt"],
+    deps = [
+        ":drum_observables",
+        "//granular/sim:study_config",
+        "@system_libs//:absl",
+        "@system_libs//:gtest_main",
+    ],
+)
+
 cc_binary(
     name = "drum_reanalyse",
     srcs = ["drum_reanalyse_main.cc"],

@@ -101,6 +101,18 @@ absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const Run
   }
   const double sample_start = values[0], drum_radius = values[1], bed_width = values[2];
   const double origin_x = values[3];
+  // Optional: L_x = L_z of the boxes (§3.3: 2 d̄; the thesis checked d̄ and 3 d̄). A box as thick
+  // as the collisional layer would average it away, hence the upper bound.
+  double box_length_xz = 2.0;
+  if (const auto it = study.analysis_parameters().find("box_length_xz_diameters");
+      it != study.analysis_parameters().end()) {
+    box_length_xz = it->second;
+    if (!(box_length_xz >= 0.5 && box_length_xz <= 5.0)) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "analysis_parameters[\"box_length_xz_diameters\"] = ", box_length_xz,
+          ": must lie in [0.5, 5] (mean diameters)"));
+    }
+  }
 
   // Drum rotation from the mantle wall; solid density from the free beads' material.
   const proto::Wall* mantle = nullptr;
@@ -223,7 +235,7 @@ absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const Run
   for (int k = -static_cast<int>(values[6]); k <= static_cast<int>(values[7]); ++k)
     grid.z_values.push_back(k * d);
   grid.y_center = 0.0;
-  grid.box_size = Eigen::Vector3d(2.0 * d, values[8] * d, 2.0 * d);
+  grid.box_size = Eigen::Vector3d(box_length_xz * d, values[8] * d, box_length_xz * d);
   analysis::CoarseGrainOptions options;
   options.mean_diameter = d;
   options.solid_density = solid_density;

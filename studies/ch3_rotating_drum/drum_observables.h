@@ -17,7 +17,8 @@
 //     the mean surface, z into the bed, rotating with the drum (velocities relative to it).
 //  5. Coarse-grained fields on the §3.3 grid (analysis/coarse_grain): x from grid_x_first to
 //     grid_x_last, z from −grid_depth_above_axis to grid_max_depth (all in d̄, step d̄), boxes
-//     2 d̄ × box_length_y × 2 d̄; drum-width averages.
+//     L_xz × box_length_y × L_xz with L_xz = box_length_xz_diameters (optional, default 2 d̄ as
+//     §3.3; allowed 0.5-5 d̄); drum-width averages.
 //     δθ RULE: in each box and sampling frame, the angle between the 3D major principal axes of
 //     that frame's χ^c and χ^f (analysis/fabric: MajorAxisMisalignment), averaged over the frames.
 //     This is the thesis's text read literally: θ_c, θ_f are "the major principle direction" of
