@@ -1,6 +1,7 @@
 #include "granular/io/xdmf_sidecar.h"
 
 #include <charconv>
+#include <optional>
 #include <string>
 #include <system_error>
 #include <vector>
@@ -119,11 +120,16 @@ std::string XdmfForParticleFrames(const std::string& h5_file_name,
   return xml;
 }
 
-std::string XdmfPathForRunFile(const std::string& h5_path) {
+std::optional<std::string> RunFileStem(const std::string& h5_path) {
   constexpr absl::string_view kH5Suffix = ".h5";
-  absl::string_view stem = h5_path;
-  if (absl::EndsWith(stem, kH5Suffix)) stem.remove_suffix(kH5Suffix.size());
-  return absl::StrCat(stem, ".xdmf");
+  if (h5_path.size() <= kH5Suffix.size() || !absl::EndsWith(h5_path, kH5Suffix)) {
+    return std::nullopt;
+  }
+  return h5_path.substr(0, h5_path.size() - kH5Suffix.size());
+}
+
+std::string XdmfPathForRunFile(const std::string& h5_path) {
+  return absl::StrCat(RunFileStem(h5_path).value_or(h5_path), ".xdmf");
 }
 
 }  // namespace granular

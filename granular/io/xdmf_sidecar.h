@@ -8,6 +8,7 @@
 #define GRANULAR_IO_XDMF_SIDECAR_H_
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,8 +31,12 @@ struct XdmfFrame {
 std::string XdmfForParticleFrames(const std::string& h5_file_name,
                                   const std::vector<XdmfFrame>& frames);
 
-// The sidecar's path for the run file `h5_path`: "dir/run.h5" -> "dir/run.xdmf"; a path not
-// ending in ".h5" gets ".xdmf" appended.
+// The run file's stem, to which its sidecar and tables append their suffixes: "dir/run.h5" ->
+// "dir/run". Absent when the path does not end in ".h5" or is nothing but ".h5".
+std::optional<std::string> RunFileStem(const std::string& h5_path);
+
+// The sidecar's path for the run file `h5_path`: "dir/run.h5" -> "dir/run.xdmf"; a path
+// without a RunFileStem gets ".xdmf" appended.
 std::string XdmfPathForRunFile(const std::string& h5_path);
 
 }  // namespace granular

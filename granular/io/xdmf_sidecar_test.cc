@@ -17,6 +17,15 @@ TEST(XdmfPathForRunFileTest, ReplacesH5Suffix) {
   EXPECT_EQ(XdmfPathForRunFile("run.hdf5"), "run.hdf5.xdmf");
 }
 
+TEST(RunFileStemTest, StripsH5SuffixOnly) {
+  EXPECT_EQ(RunFileStem("out/run.h5"), "out/run");
+  EXPECT_EQ(RunFileStem("x.h5"), "x");
+  EXPECT_FALSE(RunFileStem("run").has_value());
+  EXPECT_FALSE(RunFileStem("run.hdf5").has_value());
+  EXPECT_FALSE(RunFileStem("run.h5.csv").has_value());
+  EXPECT_FALSE(RunFileStem(".h5").has_value());
+}
+
 TEST(XdmfForParticleFramesTest, TemporalCollectionOfPointClouds) {
   const std::string xml = XdmfForParticleFrames("run.h5", {{0, 0.1, 4}, {1, 0.2, 0}, {2, 0.25, 5}});
   EXPECT_THAT(xml, HasSubstr("CollectionType=\"Temporal\""));

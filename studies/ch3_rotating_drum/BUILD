@@ -62,6 +62,7 @@ cc_binary(
         "//granular/io:atomic_file",
         "//granular/io:hdf5_reader",
         "//granular/io:hdf5_writer",
+        "//granular/io:xdmf_sidecar",
         "//granular/sim:study_config",
         "@system_libs//:absl",
     ],
@@ -85,6 +86,7 @@ cc_library(
         "//analysis/fit:least_squares",
         "//analysis/table",
         "//granular/io:hdf5_reader",
+        "//granular/io:xdmf_sidecar",
         "@system_libs//:absl",
     ],
 )

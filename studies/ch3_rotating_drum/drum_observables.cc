@@ -252,9 +252,12 @@ absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const Run
 
   auto average = [&](auto field) { return analysis::WidthAveraged(*fields, field); };
   const std::vector<WidthAverage> speed = average([](const BoxFields& b) { return b.speed; });
-  auto in_degrees = [](const std::optional<double>& radians) -> std::optional<double> {
-    if (!radians.has_value()) return std::nullopt;
-    return *radians / kDegreesToRadians;
+  auto opt_scaled = [](const std::optional<double>& v, double scale) -> std::optional<double> {
+    if (!v.has_value()) return std::nullopt;
+    return *v / scale;
+  };
+  auto in_degrees = [&](const std::optional<double>& radians) {
+    return opt_scaled(radians, kDegreesToRadians);
   };
   // δθ by the thesis's rule (see the header): the 3D-axis misalignment of each frame's tensors,
   // averaged over frames. The other readings are reported beside it.
@@ -288,10 +291,6 @@ absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const Run
        "friction_ratio_spread", "volume_fraction", "pressure_pa", "coordination_number",
        "velocity_fluctuation_over_sqrt_gd", "delta_theta_flow_plane_deg",
        "delta_theta_flow_plane_per_snapshot_deg", "delta_theta_3d_time_averaged_deg"});
-  auto opt_scaled = [](const std::optional<double>& v, double scale) -> std::optional<double> {
-    if (!v.has_value()) return std::nullopt;
-    return *v / scale;
-  };
   for (size_t k = 0; k < speed.size(); ++k) {
     profiles.AddRow({speed[k].z / d, opt_scaled(speed[k].mean, velocity_scale),
                      speed[k].spread / velocity_scale, misalignment[k].mean,

@@ -7,6 +7,7 @@
 // a frame-less run file (the source's metadata, the new /results) with the tables beside it,
 // which drum_sweep takes as a member like a simulated run; the source file is never modified.
 #include <cstdio>
+#include <optional>
 #include <string>
 
 #include "absl/flags/flag.h"
@@ -17,6 +18,7 @@
 #include "granular/io/atomic_file.h"
 #include "granular/io/hdf5_reader.h"
 #include "granular/io/hdf5_writer.h"
+#include "granular/io/xdmf_sidecar.h"
 #include "granular/sim/study_config.h"
 #include "studies/ch3_rotating_drum/drum_observables.h"
 
@@ -33,9 +35,8 @@ namespace {
 
 absl::Status Reanalyse() {
   const std::string output_run = absl::GetFlag(FLAGS_output_run);
-  if (!output_run.empty() &&
-      (output_run.size() <= 3 || output_run.substr(output_run.size() - 3) != ".h5" ||
-       output_run == absl::GetFlag(FLAGS_run))) {
+  const std::optional<std::string> output_stem = RunFileStem(output_run);
+  if (!output_run.empty() && (!output_stem.has_value() || output_run == absl::GetFlag(FLAGS_run))) {
     return absl::InvalidArgumentError(absl::StrCat(
         "--output_run = '", output_run, "': must end in .h5 and differ from --run"));
   }
@@ -71,9 +72,7 @@ absl::Status Reanalyse() {
     std::printf("  %-40s %.6g\n", name.c_str(), value);
   }
   std::string prefix = absl::GetFlag(FLAGS_tables_prefix);
-  if (prefix.empty() && !output_run.empty()) {
-    prefix = output_run.substr(0, output_run.size() - 3);
-  }
+  if (prefix.empty() && output_stem.has_value()) prefix = *output_stem;
   if (!prefix.empty()) {
     for (const auto& [suffix, text] :
          {std::pair<std::string, const std::string*>{"profiles.csv", &analysis.profiles_csv},

@@ -3,12 +3,14 @@
 #include <cmath>
 #include <fstream>
 #include <iterator>
+#include <optional>
 #include <set>
 
 #include "absl/strings/str_cat.h"
 #include "analysis/fit/least_squares.h"
 #include "analysis/table/table.h"
 #include "granular/io/hdf5_reader.h"
+#include "granular/io/xdmf_sidecar.h"
 #include "studies/ch3_rotating_drum/drum_observables.h"
 
 namespace granular {
@@ -104,7 +106,8 @@ absl::StatusOr<std::vector<DrumProfileRow>> ParseDrumProfiles(const std::string&
 }
 
 absl::StatusOr<DrumSweepMember> LoadDrumSweepMember(const std::string& run_path) {
-  if (run_path.size() <= 3 || run_path.substr(run_path.size() - 3) != ".h5") {
+  const std::optional<std::string> stem = RunFileStem(run_path);
+  if (!stem.has_value()) {
     return absl::InvalidArgumentError(
         absl::StrCat("sweep member '", run_path, "': expected a run file ending in .h5"));
   }
@@ -118,7 +121,7 @@ absl::StatusOr<DrumSweepMember> LoadDrumSweepMember(const std::string& run_path)
     return absl::InvalidArgumentError(absl::StrCat(
         run_path, ": /results lacks paper_speed_deg_per_s (not a rotating_drum run?)"));
   }
-  const std::string stem_path = run_path.substr(0, run_path.size() - 3);
+  const std::string& stem_path = *stem;
   const size_t slash = stem_path.find_last_of('/');
   member.label = slash == std::string::npos ? stem_path : stem_path.substr(slash + 1);
   member.case_label = DrumSweepCaseLabel(member.label);

@@ -62,8 +62,8 @@ void PrintComparison(const DrumSweepAnalysis& sweep) {
   auto print_slope = [&](const std::string& quantity, const char* thesis, const std::string& key,
                          const char* unit) {
     if (!s.count(key)) {
-      std::printf("  %-22s %-20s not fitted (needs >= 3 distinct speeds of this case)\n", quantity.c_str(),
-                  thesis);
+      std::printf("  %-22s %-20s not fitted (needs >= 3 distinct speeds of this case)\n",
+                  quantity.c_str(), thesis);
       return;
     }
     std::printf("  %-22s %-20s %.3g +- %.2g %s per decade of speed\n", quantity.c_str(), thesis,

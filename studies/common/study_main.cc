@@ -129,9 +129,7 @@ absl::Status Run(const StudyDefinition& definition) {
   const std::string run_path = absl::StrCat(output_dir, "/", study.output().path());
   RETURN_IF_ERROR(WriteRunFile(run_path, study, config_text, record, observables));
   std::vector<std::string> table_paths;
-  const std::string stem = run_path.size() > 3 && run_path.substr(run_path.size() - 3) == ".h5"
-                               ? run_path.substr(0, run_path.size() - 3)
-                               : run_path;
+  const std::string stem = RunFileStem(run_path).value_or(run_path);
   for (const auto& [key, text] : results.text_files) {
     const std::string path = absl::StrCat(stem, ".", key);
     RETURN_IF_ERROR(WriteFileAtomically(path, text));
