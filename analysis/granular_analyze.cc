@@ -13,7 +13,10 @@
 //                 (--image_center, --image_column_axis, --image_up_axis, --image_max_depth)
 //   coarse_grain  §3.3 drum-centre fields over the selected frames in the frame
 //                 (--origin, --x_axis, --y_axis, --z_axis, --frame_angular_velocity), then the
-//                 drum-width averages and the layer detection of analysis/layers
+//                 drum-width averages and the layer detection of analysis/layers; δθ is the
+//                 thesis's rule (3D major axes per frame, then averaged; the per-box CSV has
+//                 the flow-plane angles of the time-averaged tensors beside it), α the
+//                 misalignment of s and γ̇^d (App. C.5)
 //   wall_velocity v_yw(z) near the wall (--wall_point, --wall_normal)
 // Angles are printed in degrees; everything else in SI units. Undefined values print as "-".
 #include <cmath>
@@ -316,7 +319,7 @@ absl::Status RunCoarseGrain(const RunReader& reader) {
   ASSIGN_OR_RETURN(const CoarseGrainedFields fields, accumulator.Finish());
   Table boxes({"x_m", "z_m", "particles", "vx", "vy", "vz", "speed", "dv", "gamma_d", "P_Pa",
                "tau_Pa", "mu", "I", "Z", "phi", "deformation", "theta_c_deg", "theta_f_deg",
-               "delta_theta_deg"});
+               "delta_theta_deg", "delta_theta_flow_plane_deg", "a_c", "a_f", "alpha_deg"});
   for (const BoxFields& box : fields.boxes) {
     const auto component = [&box](int k) -> std::optional<double> {
       if (!box.velocity) return std::nullopt;
@@ -326,7 +329,9 @@ absl::Status RunCoarseGrain(const RunReader& reader) {
                   box.speed, box.velocity_fluctuation, box.shear_rate_magnitude, box.pressure,
                   box.shear_stress, box.friction_ratio, box.inertial_number, box.coordination_number,
                   box.volume_fraction, box.local_deformation, Degrees(box.theta_c),
-                  Degrees(box.theta_f), Degrees(box.misalignment)});
+                  Degrees(box.theta_f), Degrees(box.misalignment_3d_per_snapshot),
+                  Degrees(box.misalignment), box.contact_anisotropy, box.force_anisotropy,
+                  Degrees(box.codirectionality_misalignment)});
   }
   const std::string csv = absl::GetFlag(FLAGS_csv);
   if (!csv.empty()) {
@@ -341,8 +346,11 @@ absl::Status RunCoarseGrain(const RunReader& reader) {
       {"I", [](const BoxFields& b) { return b.inertial_number; }},
       {"phi", [](const BoxFields& b) { return b.volume_fraction; }},
       {"Z", [](const BoxFields& b) { return b.coordination_number; }},
-      {"delta_theta_deg", [](const BoxFields& b) { return Degrees(b.misalignment); }},
-      {"deformation", [](const BoxFields& b) { return b.local_deformation; }}};
+      // δθ by the thesis's rule, as the ch3 study reads it (coarse_grain.h, drum_observables.h).
+      {"delta_theta_deg",
+       [](const BoxFields& b) { return Degrees(b.misalignment_3d_per_snapshot); }},
+      {"deformation", [](const BoxFields& b) { return b.local_deformation; }},
+      {"alpha_deg", [](const BoxFields& b) { return Degrees(b.codirectionality_misalignment); }}};
   std::vector<std::string> names = {"z_m"};
   std::vector<std::vector<WidthAverage>> averages;
   for (const auto& [name, field] : columns) {

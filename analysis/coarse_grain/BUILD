@@ -9,6 +9,7 @@ cc_library(
         "//analysis/fabric",
         "//analysis/region",
         "//analysis/stress",
+        "//analysis/stress:codirectionality",
         "//analysis/voronoi",
         "//granular/common:constants",
         "//granular/io:snapshot",

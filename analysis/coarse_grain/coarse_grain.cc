@@ -5,6 +5,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "analysis/coordination/coordination.h"
+#include "analysis/stress/codirectionality.h"
 #include "analysis/stress/stress.h"
 #include "granular/common/constants.h"
 
@@ -258,6 +259,7 @@ absl::StatusOr<CoarseGrainedFields> CoarseGrainAccumulator::Finish() const {
         box.stress = sigma;
         absl::StatusOr<StressInvariants> invariants = ComputeStressInvariants(sigma, 3);
         if (invariants.ok()) {
+          box.stress_deviator = invariants->deviator;
           box.pressure = invariants->pressure;
           box.shear_stress = invariants->shear_stress;
           box.friction_ratio = invariants->friction_ratio;
@@ -270,6 +272,12 @@ absl::StatusOr<CoarseGrainedFields> CoarseGrainAccumulator::Finish() const {
           box.theta_f = angles.theta_f;
           box.misalignment = angles.misalignment;
           box.misalignment_3d = angles.misalignment_3d;
+          if (const absl::StatusOr<double> a = DeviatoricAnisotropy(fabric->chi_c, 3); a.ok()) {
+            box.contact_anisotropy = *a;
+          }
+          if (const absl::StatusOr<double> a = DeviatoricAnisotropy(fabric->chi_f, 3); a.ok()) {
+            box.force_anisotropy = *a;
+          }
           if (sums.snapshot_misalignment_count > 0) {
             box.misalignment_per_snapshot =
                 sums.snapshot_misalignment_sum / sums.snapshot_misalignment_count;
@@ -305,6 +313,10 @@ absl::StatusOr<CoarseGrainedFields> CoarseGrainAccumulator::Finish() const {
       box.shear_rate = rate;
       box.shear_rate_deviator = deviator;
       box.shear_rate_magnitude = magnitude;
+      if (box.stress_deviator.has_value()) {
+        box.codirectionality_misalignment =
+            CodirectionalityMisalignment(*box.stress_deviator, deviator);
+      }
       if (box.pressure.has_value() && *box.pressure > 0.0) {
         box.inertial_number =
             magnitude * options_.mean_diameter * std::sqrt(options_.solid_density / *box.pressure);

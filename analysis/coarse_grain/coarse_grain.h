@@ -22,7 +22,9 @@
 //   φ        = Σ V_particle / Σ V_cell over the box's particles (radical Voronoi, analysis/voronoi)
 //   χ^c, χ^f pooled over all contacts of all snapshots in the box (eq. 3.1); θ_c, θ_f the major
 //              in-plane axes in the flow plane (default: frame y-z, the shear plane), δθ folded
-//              into [0, π/2]
+//              into [0, π/2]; a_c, a_f their 3D deviatoric anisotropies (analysis/fabric)
+//   α        = angle between the major axes of s and γ̇^d (analysis/stress:codirectionality,
+//              App. C.5), both from the time-averaged fields
 //
 // Any value that is undefined in a box (no particles, no contacts, P <= 0, isotropic fabric, a
 // neighbour missing for the gradient) is std::nullopt, never NaN.
@@ -83,6 +85,7 @@ struct BoxFields {
   std::optional<Eigen::Matrix3d> shear_rate_deviator;
   std::optional<double> shear_rate_magnitude;  // |γ̇^d| [1/s]
   std::optional<Eigen::Matrix3d> stress;       // σ [Pa] in F
+  std::optional<Eigen::Matrix3d> stress_deviator;  // s = σ + P I [Pa]
   std::optional<double> pressure;              // P [Pa]
   std::optional<double> shear_stress;          // τ [Pa]
   std::optional<double> friction_ratio;        // μ
@@ -103,6 +106,12 @@ struct BoxFields {
   // a frame's axes adds to this one only.
   std::optional<double> misalignment_3d;               // [rad] in [0, π/2]
   std::optional<double> misalignment_3d_per_snapshot;  // [rad]
+  // 3D deviatoric anisotropies of the time-averaged χ^c and χ^f (DeviatoricAnisotropy): how
+  // sharply each tensor picks its major axis, which sets how much a frame's axes scatter.
+  std::optional<double> contact_anisotropy;
+  std::optional<double> force_anisotropy;
+  // α [rad] in [0, π/2]: misalignment of the major axes of s and γ̇^d (App. C.5, Fig. C.5).
+  std::optional<double> codirectionality_misalignment;
 };
 
 struct CoarseGrainedFields {

@@ -114,6 +114,12 @@ void ExpectAnalyticFields(const CoarseGrainedFields& fields) {
       ASSERT_TRUE(box.theta_c.has_value() && box.theta_f.has_value());
       EXPECT_NEAR(std::sin(*box.theta_c), 0.0, 1e-9);
       EXPECT_NEAR(*box.misalignment, 0.0, 1e-9);
+      // Axisymmetric about y with χ^c_yy − 1/3 = 180/432 − 1/3 = 1/12: a = (15/2)(3/2)/12.
+      ASSERT_TRUE(box.contact_anisotropy.has_value() && box.force_anisotropy.has_value());
+      EXPECT_NEAR(*box.contact_anisotropy, 0.9375, 1e-12);
+      EXPECT_NEAR(*box.force_anisotropy, 0.9375, 1e-12);
+      // s ∝ diag(18, −36, 18) has two equal largest eigenvalues: no major axis, so no α.
+      EXPECT_FALSE(box.codirectionality_misalignment.has_value());
     }
   }
 }
@@ -172,6 +178,56 @@ TEST(CoarseGrainTest, PerSnapshotMisalignmentAveragesEachFramesAngle) {
   ASSERT_TRUE(box.misalignment_3d.has_value() && box.misalignment_3d_per_snapshot.has_value());
   EXPECT_NEAR(*box.misalignment_3d, 0.0, 1e-7);
   EXPECT_NEAR(*box.misalignment_3d_per_snapshot, 15.0 * kDegreesToRadians, 1e-7);
+}
+
+// Three boxes along z, each with a pair of beads moving at v_y = γ̇_0 z and three contacts at its
+// centre: along x (|f| = 3F), along n_1 (2F) and along n_2 (F), n_1 ⊥ n_2 in the y-z plane with
+// n_2 at 65° from y. σ = −Σ |f| d̄ n n / V is least compressive along n_2, so the major axis of s
+// is n_2, while that of γ̇^d is at 45°: α = 20°. χ^c is isotropic (a_c = 0); χ^f has the
+// deviator (1/6, 0, −1/6) in the (x, n_1, n_2) basis: a_f = (15/2) sqrt(3/2 · 2/36).
+TEST(CoarseGrainTest, StressTurnedFromTheShearAxesGivesItsCodirectionalityAngle) {
+  const double angle = 65.0 * kDegreesToRadians;
+  const Eigen::Vector3d n_2(0.0, std::cos(angle), std::sin(angle));
+  const Eigen::Vector3d n_1(0.0, -std::sin(angle), std::cos(angle));
+  const Eigen::Vector3d directions[3] = {Eigen::Vector3d::UnitX(), n_1, n_2};
+  const double magnitudes[3] = {3.0, 2.0, 1.0};
+  Snapshot snapshot;
+  for (int level = -1; level <= 1; ++level) {
+    const double z = level * kDiameter;
+    for (int side = 0; side < 2; ++side) {
+      snapshot.particles.ids.push_back(2 * (level + 1) + side);
+      snapshot.particles.positions.push_back(Eigen::Vector3d(0, (side - 0.5) * kDiameter, z));
+      snapshot.particles.velocities.push_back(Eigen::Vector3d(0, kShearRate * z, 0));
+      snapshot.particles.radii.push_back(0.5 * kDiameter);
+      snapshot.particles.masses.push_back(1e-6);
+    }
+    for (int c = 0; c < 3; ++c) {
+      ContactFrame& contacts = snapshot.contacts;
+      contacts.first_ids.push_back(2 * (level + 1));
+      contacts.second_ids.push_back(2 * (level + 1) + 1);
+      contacts.wall_indices.push_back(-1);
+      contacts.points.push_back(Eigen::Vector3d(0, 0, z));
+      contacts.normals.push_back(directions[c]);
+      contacts.normal_forces.push_back(magnitudes[c] * kContactForce * directions[c]);
+      contacts.tangential_forces.push_back(Eigen::Vector3d::Zero());
+      contacts.branch_vectors.push_back(-kDiameter * directions[c]);
+    }
+  }
+  snapshot.domain_min = Eigen::Vector3d::Constant(-4 * kDiameter);
+  snapshot.domain_max = Eigen::Vector3d::Constant(4 * kDiameter);
+  CoarseGrainGrid grid;
+  grid.x_values = {0.0};
+  grid.z_values = {-kDiameter, 0.0, kDiameter};
+  grid.box_size = Eigen::Vector3d(4, 4, 1) * kDiameter;
+  const CoarseGrainedFields fields = CoarseGrain({snapshot}, grid, Options(false)).value();
+  for (int iz = 0; iz < 3; ++iz) {
+    const BoxFields& box = fields.at(0, iz);
+    ASSERT_TRUE(box.codirectionality_misalignment.has_value()) << iz;
+    EXPECT_NEAR(*box.codirectionality_misalignment, 20.0 * kDegreesToRadians, 1e-7) << iz;
+    ASSERT_TRUE(box.contact_anisotropy.has_value() && box.force_anisotropy.has_value());
+    EXPECT_NEAR(*box.contact_anisotropy, 0.0, 1e-12);
+    EXPECT_NEAR(*box.force_anisotropy, 7.5 * std::sqrt(1.5 * 2.0 / 36.0), 1e-12);
+  }
 }
 
 TEST(CoarseGrainTest, SimpleShearInARotatedFrameGivesBackItsRate) {

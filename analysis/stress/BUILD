@@ -22,3 +22,24 @@ cc_test(
         "@system_libs//:gtest_main",
     ],
 )
+
+cc_library(
+    name = "codirectionality",
+    srcs = ["codirectionality.cc"],
+    hdrs = ["codirectionality.h"],
+    deps = [
+        "//analysis/fabric",
+        "@system_libs//:eigen",
+    ],
+)
+
+cc_test(
+    name = "codirectionality_test",
+    size = "small",
+    srcs = ["codirectionality_test.cc"],
+    deps = [
+        ":codirectionality",
+        "//granular/common:constants",
+        "@system_libs//:gtest_main",
+    ],
+)

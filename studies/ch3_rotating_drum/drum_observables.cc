@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -55,6 +56,20 @@ DepthProfile ProfileOf(const std::vector<WidthAverage>& rows, bool positive_only
     profile.value.push_back(*row.mean);
   }
   return profile;
+}
+
+// Mean of a width-averaged profile over z_begin <= z <= z_end, stored as scalars[key] when any
+// depth in the range has a value.
+void AddDepthRangeMean(const std::vector<WidthAverage>& profile, double z_begin, double z_end,
+                       const std::string& key, std::map<std::string, double>* scalars) {
+  double sum = 0.0;
+  int count = 0;
+  for (const WidthAverage& w : profile) {
+    if (!w.mean.has_value() || w.z < z_begin || w.z > z_end) continue;
+    sum += *w.mean;
+    ++count;
+  }
+  if (count > 0) (*scalars)[key] = sum / count;
 }
 
 }  // namespace
@@ -283,6 +298,20 @@ absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const Run
       average([](const BoxFields& b) { return b.coordination_number; });
   const std::vector<WidthAverage> fluctuation =
       average([](const BoxFields& b) { return b.velocity_fluctuation; });
+  const std::vector<WidthAverage> codirectionality =
+      average([&](const BoxFields& b) { return in_degrees(b.codirectionality_misalignment); });
+  const std::vector<WidthAverage> contact_anisotropy =
+      average([](const BoxFields& b) { return b.contact_anisotropy; });
+  const std::vector<WidthAverage> force_anisotropy =
+      average([](const BoxFields& b) { return b.force_anisotropy; });
+  // Contacts per box and frame: with the anisotropies, what sets the per-frame scatter of the
+  // major axes that the δθ rule carries.
+  const int frame_count = static_cast<int>(frames.size());
+  const std::vector<WidthAverage> contacts_per_frame =
+      average([&](const BoxFields& b) -> std::optional<double> {
+        if (!b.fabric.has_value()) return std::nullopt;
+        return static_cast<double>(b.fabric->contact_count) / frame_count;
+      });
 
   const double velocity_scale = std::sqrt(g * d);
   analysis::Table profiles(
@@ -290,7 +319,8 @@ absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const Run
        "local_deformation", "inertial_number", "inertial_number_spread", "friction_ratio",
        "friction_ratio_spread", "volume_fraction", "pressure_pa", "coordination_number",
        "velocity_fluctuation_over_sqrt_gd", "delta_theta_flow_plane_deg",
-       "delta_theta_flow_plane_per_snapshot_deg", "delta_theta_3d_time_averaged_deg"});
+       "delta_theta_flow_plane_per_snapshot_deg", "delta_theta_3d_time_averaged_deg", "alpha_deg",
+       "alpha_spread_deg", "contact_anisotropy", "force_anisotropy", "contacts_per_box_frame"});
   for (size_t k = 0; k < speed.size(); ++k) {
     profiles.AddRow({speed[k].z / d, opt_scaled(speed[k].mean, velocity_scale),
                      speed[k].spread / velocity_scale, misalignment[k].mean,
@@ -300,16 +330,18 @@ absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const Run
                      opt_scaled(fluctuation[k].mean, velocity_scale),
                      misalignment_flow_plane[k].mean,
                      misalignment_flow_plane_per_snapshot[k].mean,
-                     misalignment_3d_time_averaged[k].mean});
+                     misalignment_3d_time_averaged[k].mean, codirectionality[k].mean,
+                     codirectionality[k].spread, contact_anisotropy[k].mean,
+                     force_anisotropy[k].mean, contacts_per_frame[k].mean});
   }
   out.profiles_csv = profiles.ToCsv();
   analysis::Table boxes({"x_over_d", "z_over_d", "inertial_number", "friction_ratio",
                          "volume_fraction", "delta_theta_deg", "speed_over_sqrt_gd",
-                         "local_deformation", "pressure_pa"});
+                         "local_deformation", "pressure_pa", "alpha_deg"});
   for (const BoxFields& b : fields->boxes) {
     boxes.AddRow({b.x / d, b.z / d, b.inertial_number, b.friction_ratio, b.volume_fraction,
                   in_degrees(b.misalignment_3d_per_snapshot), opt_scaled(b.speed, velocity_scale),
-                  b.local_deformation, b.pressure});
+                  b.local_deformation, b.pressure, in_degrees(b.codirectionality_misalignment)});
   }
   out.boxes_csv = boxes.ToCsv();
 
@@ -357,17 +389,7 @@ absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const Run
     s["delta_theta_plateau_deg"] = layers->misalignment.plateau_misalignment;
     // The same layer read with the other δθ rules (BoxFields: flow plane, time-averaged tensors).
     auto plateau_mean = [&](const std::vector<WidthAverage>& profile, const std::string& key) {
-      double sum = 0.0;
-      int count = 0;
-      for (const WidthAverage& w : profile) {
-        if (!w.mean.has_value() || w.z < layers->misalignment.z_1 ||
-            w.z > layers->misalignment.z_2) {
-          continue;
-        }
-        sum += *w.mean;
-        ++count;
-      }
-      if (count > 0) s[key] = sum / count;
+      AddDepthRangeMean(profile, layers->misalignment.z_1, layers->misalignment.z_2, key, &s);
     };
     plateau_mean(misalignment_flow_plane, "delta_theta_plateau_flow_plane_deg");
     plateau_mean(misalignment_flow_plane_per_snapshot,
@@ -377,6 +399,16 @@ absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const Run
     s["velocity_decay_length_diameters"] = layers->velocity.decay_length / d;
     s["velocity_fit_points"] = layers->velocity.point_count;
     z_th = layers->velocity.z_th;
+    // α (App. C.5) above and below z_th: the thesis finds it small where the flow is sheared
+    // enough and large in the creep layer ("due to the lack of shear").
+    if (layers->z_surf.has_value()) {
+      AddDepthRangeMean(codirectionality, *layers->z_surf, layers->velocity.z_th,
+                        "alpha_flowing_deg", &s);
+    }
+    // z_th < z <= z_3, drum_sweep's creep layer.
+    AddDepthRangeMean(codirectionality,
+                      std::nextafter(layers->velocity.z_th, std::numeric_limits<double>::infinity()),
+                      layers->misalignment.z_3, "alpha_creep_deg", &s);
     if (layers->z_surf.has_value()) {
       z_surf = *layers->z_surf;
       s["z_surf_diameters"] = *layers->z_surf / d;

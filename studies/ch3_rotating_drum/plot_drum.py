@@ -4,7 +4,9 @@
     /usr/bin/python3 studies/ch3_rotating_drum/plot_drum.py out/ch3_rotating_drum/<stem>.h5
 
 Reads <stem>.profiles.csv and <stem>.boxes.csv beside the run file, the layer depths and fits
-from the run file's /results (h5py), and writes <stem>.profiles.png and <stem>.mu_i.png.
+from the run file's /results (h5py), and writes <stem>.profiles.png, <stem>.mu_i.png and, when
+the tables carry α, <stem>.alpha.png (Fig. C.5: α over the grid, with z_th and the depth where
+|γ̇^d|/2Ω = 1, and its width average against depth).
 """
 import csv
 import sys
@@ -86,6 +88,40 @@ def main(run):
     ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(stem + ".mu_i.png", dpi=120)
+
+    if "alpha_deg" in boxes:
+        plot_alpha(stem, boxes, prof, res)
+
+
+def plot_alpha(stem, boxes, prof, res):
+    xs, zs = np.unique(boxes["x_over_d"]), np.unique(boxes["z_over_d"])
+    alpha = np.full((len(zs), len(xs)), np.nan)
+    for x, z, a in zip(boxes["x_over_d"], boxes["z_over_d"], boxes["alpha_deg"]):
+        alpha[np.searchsorted(zs, z), np.searchsorted(xs, x)] = a
+    fig, (grid, side) = plt.subplots(1, 2, figsize=(6, 5), sharey=True,
+                                     gridspec_kw={"width_ratios": [max(len(xs), 3), 6]})
+    mesh = grid.pcolormesh(xs, zs, alpha, shading="nearest", cmap="viridis", vmin=0, vmax=60)
+    fig.colorbar(mesh, ax=grid, label=r"$\alpha$ [deg]")
+    grid.set_xlabel(r"$x/\bar d$")
+    grid.set_ylabel(r"$z/\bar d$")
+    # Above the free surface a box holds a few grazing contacts: no stress state to compare.
+    bed = prof["z_over_d"] >= res.get("z_surf_diameters", -np.inf)
+    side.errorbar(prof["alpha_deg"][bed], prof["z_over_d"][bed], xerr=prof["alpha_spread_deg"][bed],
+                  fmt="o", ms=3, color="k")
+    side.set_xlabel(r"$\alpha$ [deg], width average")
+    # The local deformation |γ̇^d|/2Ω falls through 1 once, below the flowing layer.
+    deformation = prof["local_deformation"]
+    below = np.where(np.isfinite(deformation) & (deformation < 1.0) &
+                     (prof["z_over_d"] > res.get("z_surf_diameters", 0.0)))[0]
+    for ax in (grid, side):
+        if "z_th_diameters" in res:
+            ax.axhline(res["z_th_diameters"], color="grey", lw=1.0)
+        if below.size:
+            ax.axhline(prof["z_over_d"][below[0]], color="tab:green", lw=1.0)
+    grid.invert_yaxis()
+    grid.set_title(r"grey $z_{th}$, green $|\dot\gamma^d|/2\Omega = 1$", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(stem + ".alpha.png", dpi=120)
 
 
 if __name__ == "__main__":
