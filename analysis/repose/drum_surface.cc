@@ -11,8 +11,8 @@
 
 namespace granular::analysis {
 
-absl::StatusOr<DrumSurface> DrumSurfaceLine(const Snapshot& snapshot,
-                                            const DrumSurfaceOptions& options) {
+absl::StatusOr<DrumSurfaceColumns> SurfaceColumns(const Snapshot& snapshot,
+                                                  const DrumSurfaceOptions& options) {
   if (!(options.mean_diameter > 0.0) || !(options.column_width > 0.0) ||
       !(options.half_span > options.column_width) || !(options.drum_width > 0.0) ||
       !(options.top_coverage > 0.0)) {
@@ -30,13 +30,14 @@ absl::StatusOr<DrumSurface> DrumSurfaceLine(const Snapshot& snapshot,
   if (up_raw.norm() < 1e-9 * std::max(1.0, options.up_W.norm())) {
     return absl::InvalidArgumentError("DrumSurfaceLine: up_W must not be parallel to the axis");
   }
-  DrumSurface surface;
-  surface.up_W = up_raw.normalized();
-  surface.horizontal_W = surface.up_W.cross(axis);
+  DrumSurfaceColumns out;
+  out.up_W = up_raw.normalized();
+  out.horizontal_W = out.up_W.cross(axis);
 
   const int columns = static_cast<int>(std::floor(2.0 * options.half_span / options.column_width));
   const double first = -0.5 * columns * options.column_width;
-  const int rank = std::max(
+  out.column_count = columns;
+  out.rank = std::max(
       1, static_cast<int>(std::lround(options.top_coverage * options.column_width *
                                       options.drum_width /
                                       (options.mean_diameter * options.mean_diameter))));
@@ -45,33 +46,54 @@ absl::StatusOr<DrumSurface> DrumSurfaceLine(const Snapshot& snapshot,
   for (size_t i = 0; i < p.size(); ++i) {
     if (!p.is_fixed.empty() && p.is_fixed[i]) continue;
     const Eigen::Vector3d offset = p.positions[i] - options.axis_point_W;
-    const double h = offset.dot(surface.horizontal_W);
+    const double h = offset.dot(out.horizontal_W);
     const int column = static_cast<int>(std::floor((h - first) / options.column_width));
     if (column < 0 || column >= columns) continue;
-    heights[column].push_back(offset.dot(surface.up_W));
+    heights[column].push_back(offset.dot(out.up_W));
   }
-  std::vector<double> xs, ys;
   for (int c = 0; c < columns; ++c) {
     std::vector<double>& column = heights[c];
-    if (static_cast<int>(column.size()) < rank) continue;
-    std::nth_element(column.begin(), column.begin() + (rank - 1), column.end(),
+    if (static_cast<int>(column.size()) < out.rank) continue;
+    std::nth_element(column.begin(), column.begin() + (out.rank - 1), column.end(),
                      std::greater<double>());
-    xs.push_back(first + (c + 0.5) * options.column_width);
-    ys.push_back(column[rank - 1]);
+    out.horizontal_position.push_back(first + (c + 0.5) * options.column_width);
+    out.height.push_back(column[out.rank - 1]);
+  }
+  return out;
+}
+
+absl::StatusOr<DrumSurface> FitSurfaceLine(const DrumSurfaceColumns& columns, double h_min,
+                                           double h_max) {
+  std::vector<double> xs, ys;
+  for (size_t c = 0; c < columns.horizontal_position.size(); ++c) {
+    const double h = columns.horizontal_position[c];
+    if (h < h_min || h > h_max) continue;
+    xs.push_back(h);
+    ys.push_back(columns.height[c]);
   }
   if (xs.size() < 3) {
     return absl::FailedPreconditionError(absl::StrCat(
-        "DrumSurfaceLine: only ", xs.size(), " of ", columns, " columns hold ", rank,
-        " particles; need >= 3"));
+        "DrumSurfaceLine: only ", xs.size(), " of ", columns.column_count, " columns in [", h_min,
+        ", ", h_max, "] m hold ", columns.rank, " particles; need >= 3"));
   }
   absl::StatusOr<FitResult> fit = FitStraightLine(xs, ys);
   if (!fit.ok()) return fit.status();
+  DrumSurface surface;
+  surface.up_W = columns.up_W;
+  surface.horizontal_W = columns.horizontal_W;
   const double slope = fit->parameters[1];
   surface.angle = std::atan(slope);
   surface.angle_error = fit->standard_errors[1] / (1.0 + slope * slope);
   surface.height_at_axis = fit->parameters[0];
   surface.columns_used = static_cast<int>(xs.size());
   return surface;
+}
+
+absl::StatusOr<DrumSurface> DrumSurfaceLine(const Snapshot& snapshot,
+                                            const DrumSurfaceOptions& options) {
+  absl::StatusOr<DrumSurfaceColumns> columns = SurfaceColumns(snapshot, options);
+  if (!columns.ok()) return columns.status();
+  return FitSurfaceLine(*columns, -options.half_span, options.half_span);
 }
 
 absl::StatusOr<Frame> DrumCentreFrame(const DrumSurface& surface, double surface_angle,

@@ -14,6 +14,8 @@
 #ifndef ANALYSIS_REPOSE_DRUM_SURFACE_H_
 #define ANALYSIS_REPOSE_DRUM_SURFACE_H_
 
+#include <vector>
+
 #include "Eigen/Core"
 #include "absl/status/statusor.h"
 #include "analysis/region/region.h"
@@ -41,9 +43,31 @@ struct DrumSurface {
   Eigen::Vector3d up_W = Eigen::Vector3d::UnitZ();          // unit, ⟂ axis
 };
 
+// The column heights of the RULE before the line fit: the centre h of every column that holds
+// k particles and its surface height, both [m] (h along horizontal_W from the axis point, height
+// along up_W). The whole-surface profile (App. C, Fig. C.4: the "S-shape") is these columns over
+// a half_span reaching towards the mantle.
+struct DrumSurfaceColumns {
+  std::vector<double> horizontal_position;  // column centres, increasing
+  std::vector<double> height;
+  int column_count = 0;  // columns over ±half_span, filled or not
+  int rank = 1;          // k
+  Eigen::Vector3d horizontal_W = Eigen::Vector3d::UnitY();  // unit, up × axis
+  Eigen::Vector3d up_W = Eigen::Vector3d::UnitZ();          // unit, ⟂ axis
+};
+
+// Fails on bad options.
+absl::StatusOr<DrumSurfaceColumns> SurfaceColumns(const Snapshot& snapshot,
+                                                  const DrumSurfaceOptions& options);
+
 // Fails on bad options or when fewer than 3 columns hold k particles.
 absl::StatusOr<DrumSurface> DrumSurfaceLine(const Snapshot& snapshot,
                                             const DrumSurfaceOptions& options);
+
+// The straight-line fit of the RULE over the columns with h_min <= h <= h_max: the angle of one
+// segment of the surface. Fails when fewer than 3 columns lie in the range.
+absl::StatusOr<DrumSurface> FitSurfaceLine(const DrumSurfaceColumns& columns, double h_min,
+                                           double h_max);
 
 // The analysis frame of §3.3 at the drum centre: origin `origin_W` (on the axis), y downstream
 // along a surface line of angle `surface_angle` [rad] (as DrumSurface::angle, in the plane of

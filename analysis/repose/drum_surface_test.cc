@@ -1,5 +1,6 @@
 #include "analysis/repose/drum_surface.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "gtest/gtest.h"
@@ -57,6 +58,52 @@ TEST(DrumSurfaceTest, RecoversTiltOfLatticeBed) {
   EXPECT_NEAR(surface->height_at_axis, -kDiameter, 1.0 * kDiameter);
   EXPECT_EQ(surface->columns_used, 20);
   EXPECT_TRUE(surface->horizontal_W.isApprox(Eigen::Vector3d::UnitY()));
+}
+
+// An S-shaped surface: slope tan 30° for |y| <= 10 d, tan 12° beyond (continuous), as a bed on
+// the same lattice. The columns follow it, and a line fitted to each segment finds its slope.
+TEST(DrumSurfaceTest, SegmentFitsReadAnSShapedSurface) {
+  const double width = 4 * kDiameter, radius = 0.04;
+  const double centre = std::tan(30.0 * kDegreesToRadians), ends = std::tan(12.0 * kDegreesToRadians);
+  const double knee = 10 * kDiameter;
+  auto surface_height = [&](double y) {
+    const double inner = std::clamp(y, -knee, knee);
+    return centre * inner + ends * (y - inner);
+  };
+  Snapshot snapshot;
+  ParticleFrame& p = snapshot.particles;
+  const int n = static_cast<int>(radius / kDiameter);
+  for (int i = 0; i < 4; ++i)
+    for (int j = -n; j <= n; ++j)
+      for (int k = -n; k <= n; ++k) {
+        const Eigen::Vector3d x((i + 0.5) * kDiameter, (j + 0.5) * kDiameter, k * kDiameter);
+        if (std::hypot(x.y(), x.z()) > radius || x.z() > surface_height(x.y())) continue;
+        p.ids.push_back(static_cast<int64_t>(p.ids.size()));
+        p.positions.push_back(x);
+        p.radii.push_back(0.5 * kDiameter);
+        p.is_fixed.push_back(0);
+      }
+  DrumSurfaceOptions options = Options(width);
+  options.half_span = 30 * kDiameter;
+  absl::StatusOr<DrumSurfaceColumns> columns = SurfaceColumns(snapshot, options);
+  ASSERT_TRUE(columns.ok()) << columns.status();
+  EXPECT_EQ(columns->column_count, 60);
+  EXPECT_EQ(columns->rank, 2);
+  ASSERT_EQ(columns->horizontal_position.size(), 60u);
+  // Each segment: a staircase of step d under its line, as in RecoversTiltOfLatticeBed.
+  const absl::StatusOr<DrumSurface> middle = FitSurfaceLine(*columns, -knee, knee);
+  const absl::StatusOr<DrumSurface> upper = FitSurfaceLine(*columns, knee + kDiameter, 30 * kDiameter);
+  const absl::StatusOr<DrumSurface> lower =
+      FitSurfaceLine(*columns, -30 * kDiameter, -knee - kDiameter);
+  ASSERT_TRUE(middle.ok() && upper.ok() && lower.ok());
+  EXPECT_NEAR(middle->angle, 30.0 * kDegreesToRadians, 1.0 * kDegreesToRadians);
+  EXPECT_NEAR(upper->angle, 12.0 * kDegreesToRadians, 1.0 * kDegreesToRadians);
+  EXPECT_NEAR(lower->angle, 12.0 * kDegreesToRadians, 1.0 * kDegreesToRadians);
+  // The whole-span line of DrumSurfaceLine averages the segments.
+  const absl::StatusOr<DrumSurface> whole = DrumSurfaceLine(snapshot, options);
+  ASSERT_TRUE(whole.ok());
+  EXPECT_LT(whole->angle, 25.0 * kDegreesToRadians);
+  EXPECT_FALSE(FitSurfaceLine(*columns, 0.0, 1.5 * kDiameter).ok());  // two columns only
 }
 
 TEST(DrumSurfaceTest, IgnoresIsolatedSaltatingGrains) {

@@ -16,6 +16,7 @@ cc_library(
         "//analysis/repose:drum_surface",
         "//analysis/table",
         "//granular/common:constants",
+        "//granular/io:snapshot",
         "//granular/sim:study_runner",
         "//proto:granular_cc_proto",
         "@system_libs//:absl",
@@ -47,8 +48,11 @@ cc_test(
     data = ["configs/drum_periodic_w33.69_ci.pbtxt"],
     deps = [
         ":drum_observables",
+        "//granular/common:constants",
+        "//granular/io:snapshot",
         "//granular/sim:study_config",
         "@system_libs//:absl",
+        "@system_libs//:eigen",
         "@system_libs//:gtest_main",
     ],
 )

@@ -16,9 +16,7 @@ int main(int argc, char** argv) {
     if (!analysis.ok()) return analysis.status();
     granular::StudyResults results;
     results.scalars = analysis->scalars;
-    results.text_files["profiles.csv"] = analysis->profiles_csv;
-    results.text_files["boxes.csv"] = analysis->boxes_csv;
-    results.text_files["surface.csv"] = analysis->surface_csv;
+    results.text_files = analysis->tables;
     return results;
   };
   return granular::StudyMain(argc, argv, definition);

@@ -4,8 +4,10 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "Eigen/Geometry"
@@ -73,6 +75,53 @@ void AddDepthRangeMean(const std::vector<WidthAverage>& profile, double z_begin,
 }
 
 }  // namespace
+
+absl::Status AddWholeSurface(const std::vector<const Snapshot*>& frames,
+                             analysis::DrumSurfaceOptions options, double drum_radius,
+                             double angle_deg, double height_at_axis, double d,
+                             DrumAnalysis* out) {
+  options.half_span = kSurfaceProfileReach * drum_radius;
+  const double end_start = kSurfaceEndStart * drum_radius;
+  std::vector<double> plus_end, minus_end;  // [deg], rise towards +horizontal
+  std::map<double, std::pair<double, int>> column_sums;  // h -> (Σ height, frames)
+  for (const Snapshot* frame : frames) {
+    absl::StatusOr<analysis::DrumSurfaceColumns> columns =
+        analysis::SurfaceColumns(*frame, options);
+    if (!columns.ok()) return columns.status();
+    for (size_t c = 0; c < columns->horizontal_position.size(); ++c) {
+      std::pair<double, int>& sum = column_sums[columns->horizontal_position[c]];
+      sum.first += columns->height[c];
+      ++sum.second;
+    }
+    const absl::StatusOr<analysis::DrumSurface> plus =
+        analysis::FitSurfaceLine(*columns, end_start, options.half_span);
+    const absl::StatusOr<analysis::DrumSurface> minus =
+        analysis::FitSurfaceLine(*columns, -options.half_span, -end_start);
+    if (plus.ok()) plus_end.push_back(plus->angle / kDegreesToRadians);
+    if (minus.ok()) minus_end.push_back(minus->angle / kDegreesToRadians);
+  }
+  analysis::Table profile({"h_over_d", "surface_height_over_d", "departure_from_central_line_over_d",
+                           "frames"});
+  const double slope = std::tan(angle_deg * kDegreesToRadians);
+  for (const auto& [h, sum] : column_sums) {
+    const double height = sum.first / sum.second;
+    profile.AddRow({h / d, height / d, (height - height_at_axis - slope * h) / d,
+                    static_cast<double>(sum.second)});
+  }
+  out->tables["surface_profile.csv"] = profile.ToCsv();
+  if (plus_end.empty() || minus_end.empty()) return absl::OkStatus();
+  // The upper end is the one the central line rises towards.
+  const double plus_mean = Mean(plus_end, 0, plus_end.size());
+  const double minus_mean = Mean(minus_end, 0, minus_end.size());
+  const bool plus_is_upper = angle_deg >= 0.0;
+  std::map<std::string, double>& s = out->scalars;
+  s["surface_angle_upper_end_deg"] = plus_is_upper ? plus_mean : minus_mean;
+  s["surface_angle_lower_end_deg"] = plus_is_upper ? minus_mean : plus_mean;
+  // Measured along the rise, so that flatter ends read positive for either turning direction.
+  s["surface_s_shape_deg"] =
+      (plus_is_upper ? 1.0 : -1.0) * (angle_deg - 0.5 * (plus_mean + minus_mean));
+  return absl::OkStatus();
+}
 
 void AddMuIFitScalars(const std::vector<double>& inertial_number,
                       const std::vector<double>& friction_ratio,
@@ -205,12 +254,17 @@ absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const Run
     up = surface->up_W;
     surface_table.AddRow({frame->time, angles.back(), heights.back()});
   }
-  out.surface_csv = surface_table.ToCsv();
+  out.tables["surface.csv"] = surface_table.ToCsv();
   const size_t half = angles.size() / 2;
   const double angle_deg = Mean(angles, 0, angles.size());
   s["surface_angle_deg"] = angle_deg;
   s["surface_angle_sd_deg"] = StandardDeviation(angles);
   s["surface_height_at_axis_diameters"] = Mean(heights, 0, heights.size()) / d;
+  if (const absl::Status status = AddWholeSurface(frames, surface_options, drum_radius, angle_deg,
+                                                  Mean(heights, 0, heights.size()), d, &out);
+      !status.ok()) {
+    return status;
+  }
 
   // 3. Stationarity.
   const double angle_drift = Mean(angles, half, angles.size()) - Mean(angles, 0, half);
@@ -334,7 +388,7 @@ absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const Run
                      codirectionality[k].spread, contact_anisotropy[k].mean,
                      force_anisotropy[k].mean, contacts_per_frame[k].mean});
   }
-  out.profiles_csv = profiles.ToCsv();
+  out.tables["profiles.csv"] = profiles.ToCsv();
   analysis::Table boxes({"x_over_d", "z_over_d", "inertial_number", "friction_ratio",
                          "volume_fraction", "delta_theta_deg", "speed_over_sqrt_gd",
                          "local_deformation", "pressure_pa", "alpha_deg"});
@@ -343,7 +397,7 @@ absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const Run
                   in_degrees(b.misalignment_3d_per_snapshot), opt_scaled(b.speed, velocity_scale),
                   b.local_deformation, b.pressure, in_degrees(b.codirectionality_misalignment)});
   }
-  out.boxes_csv = boxes.ToCsv();
+  out.tables["boxes.csv"] = boxes.ToCsv();
 
   // 6. Layers.
   analysis::LayerProfiles layer_profiles;

@@ -8,7 +8,11 @@
 //  1. Sampling frames: those at t >= analysis_parameters["sample_start_time_s"] (the config sets
 //     output.frames_start_time_s to the same time).
 //  2. Free surface per frame (analysis/repose:drum_surface) over |h| <= surface_half_span about
-//     the drum axis; θ_d = mean over frames.
+//     the drum axis; θ_d = mean over frames. The whole surface (App. C, Fig. C.4, the "S-shape"):
+//     the same columns over |h| <= kSurfaceProfileReach R, a line fitted per frame to each end
+//     segment kSurfaceEndStart R <= |h| <= kSurfaceProfileReach R, their angles averaged over
+//     frames; surface_s_shape_deg = θ_d − the mean of the two end angles (> 0: both ends
+//     flatter than the centre).
 //  3. STATIONARITY: the window is split in halves; the run counts as stationary when the mean
 //     surface angle of the halves differs by <= kMaxAngleDriftDeg and the mean kinetic energy by
 //     <= kMaxKineticEnergyDrift (relative). Both drifts are reported; `stationary` is 1 or 0 (a
@@ -42,6 +46,8 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "analysis/repose/drum_surface.h"
+#include "granular/io/snapshot.h"
 #include "granular/sim/study_runner.h"
 #include "proto/study.pb.h"
 
@@ -51,12 +57,20 @@ inline constexpr double kMaxAngleDriftDeg = 1.0;
 inline constexpr double kMaxKineticEnergyDrift = 0.2;
 inline constexpr double kDiluteInertialNumber = 0.3;  // §3.4: above it, no μ(I)
 inline constexpr double kThesisI0 = 0.279;            // Fig. 3.5(a), held fixed
+// The half-filled bed's surface meets the mantle near |h| = R cos θ_d ≈ 0.89 R (θ_d ≈ 27°); the
+// profile stops short of it so that no column reaches the glued layer.
+inline constexpr double kSurfaceProfileReach = 0.8;
+inline constexpr double kSurfaceEndStart = 0.5;
 
 struct DrumAnalysis {
   std::map<std::string, double> scalars;
-  std::string profiles_csv;  // width-averaged profiles against z/d̄
-  std::string boxes_csv;     // every grid box: the μ(I), φ(I), δθ(I) point clouds
-  std::string surface_csv;   // surface angle and height per sampling frame
+  // CSV text by file suffix, written beside the run file as <stem>.<suffix>:
+  //   profiles.csv          width-averaged profiles against z/d̄
+  //   boxes.csv             every grid box: the μ(I), φ(I), δθ(I) point clouds and the α map
+  //   surface.csv           surface angle and height per sampling frame
+  //   surface_profile.csv   the time-averaged whole surface (Fig. C.4) and its departure from
+  //                         the central line
+  std::map<std::string, std::string> tables;
 };
 
 // The μ(I) fits of step 7 on (I, μ) points, as scalars: mu_s, mu_i_slope_b (linear), mu_1, mu_2
@@ -65,6 +79,17 @@ struct DrumAnalysis {
 void AddMuIFitScalars(const std::vector<double>& inertial_number,
                       const std::vector<double>& friction_ratio,
                       std::map<std::string, double>* scalars);
+
+// Step 2's whole surface (Fig. C.4), exposed for its test: per frame the surface columns over
+// |h| <= kSurfaceProfileReach · drum_radius and a line per end segment; adds
+// surface_angle_upper_end_deg / _lower_end_deg (the upper end is the one the central line of
+// angle `angle_deg` rises towards) and surface_s_shape_deg to out->scalars when both ends were
+// fitted, and the time-averaged columns with their departure from the central line (angle_deg,
+// `height_at_axis` [m]) as out->tables["surface_profile.csv"]. Fails on bad options.
+absl::Status AddWholeSurface(const std::vector<const Snapshot*>& frames,
+                             analysis::DrumSurfaceOptions options, double drum_radius,
+                             double angle_deg, double height_at_axis, double d,
+                             DrumAnalysis* out);
 
 // Fails when a required analysis parameter is missing, there are fewer than 4 sampling frames,
 // or the surface cannot be found; layer or fit failures only leave their scalars out (and set

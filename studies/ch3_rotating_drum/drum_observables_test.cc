@@ -1,10 +1,15 @@
 // Input checks of the drum analysis: a missing or out-of-range analysis parameter is an
-// InvalidArgument naming it, before any frame is looked at.
+// InvalidArgument naming it, before any frame is looked at. And the whole-surface summary of
+// step 2 on a lattice bed with a known profile.
 #include "studies/ch3_rotating_drum/drum_observables.h"
 
+#include <algorithm>
+#include <cmath>
 #include <string>
+#include <vector>
 
 #include "absl/status/status.h"
+#include "granular/common/constants.h"
 #include "granular/sim/study_config.h"
 #include "gtest/gtest.h"
 
@@ -49,6 +54,65 @@ TEST(DrumObservablesTest, AllowedBoxLengthPassesTheParameterCheck) {
   EXPECT_EQ(std::string(analysis.status().message()).find("box_length_xz_diameters"),
             std::string::npos)
       << analysis.status();
+}
+
+// A bed (drum axis x, 4 d wide) whose surface rises at 30° for |h| <= 10 d and bends to 12° on
+// the upper (+h) side and to 20° on the lower side beyond it. Each d-wide column holds a row of
+// four beads exactly on the surface over a lattice bed below it, so the column heights (the
+// rank-2 bead) are the surface itself and every straight piece is fitted exactly. With R = 40 d
+// the end segments are 20-32 d from the axis, past the knee.
+TEST(DrumObservablesTest, WholeSurfaceReadsEndAnglesAndTheSShape) {
+  const double d = 1e-3, radius = 40 * d, knee = 10 * d;
+  const double centre = std::tan(30.0 * kDegreesToRadians);
+  const double upper = std::tan(12.0 * kDegreesToRadians), lower = std::tan(20.0 * kDegreesToRadians);
+  auto surface_height = [&](double h) {
+    const double inner = std::clamp(h, -knee, knee);
+    return centre * inner + (h > knee ? upper : lower) * (h - inner);
+  };
+  Snapshot bed;
+  auto add = [&bed, d](const Eigen::Vector3d& x) {
+    bed.particles.ids.push_back(static_cast<int64_t>(bed.particles.ids.size()));
+    bed.particles.positions.push_back(x);
+    bed.particles.radii.push_back(0.5 * d);
+    bed.particles.is_fixed.push_back(0);
+  };
+  const int n = static_cast<int>(radius / d);
+  for (int j = -n; j < n; ++j) {
+    const double h = (j + 0.5) * d;
+    const double top = surface_height(h);
+    for (int i = 0; i < 4; ++i) {
+      add(Eigen::Vector3d((i + 0.5) * d, h, top));
+      for (double z = top - d; z > -radius; z -= d) add(Eigen::Vector3d((i + 0.5) * d, h, z));
+    }
+  }
+  analysis::DrumSurfaceOptions options;
+  options.mean_diameter = d;
+  options.column_width = d;
+  options.half_span = knee;
+  options.drum_width = 4 * d;
+  DrumAnalysis out;
+  const std::vector<const Snapshot*> frames = {&bed, &bed};
+  ASSERT_TRUE(AddWholeSurface(frames, options, radius, 30.0, 0.0, d, &out).ok());
+  // Exact up to round-off (1e-9°).
+  EXPECT_NEAR(out.scalars.at("surface_angle_upper_end_deg"), 12.0, 1e-9);
+  EXPECT_NEAR(out.scalars.at("surface_angle_lower_end_deg"), 20.0, 1e-9);
+  EXPECT_NEAR(out.scalars.at("surface_s_shape_deg"), 30.0 - 16.0, 1e-9);
+  // 64 columns over ±32 d; the departure of the outermost upper column from the central line
+  // is the bend's, (tan 12° − tan 30°)(31.5 d − 10 d).
+  const std::string& table = out.tables.at("surface_profile.csv");
+  EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 65);
+  const std::string last_row = table.substr(table.rfind('\n', table.size() - 2) + 1);
+  const double departure = std::stod(last_row.substr(last_row.find(',', last_row.find(',') + 1) + 1));
+  EXPECT_NEAR(departure, (upper - centre) * 21.5, 1e-9);
+  // The lower end becomes the upper one when the central line falls towards +h.
+  Snapshot mirrored = bed;
+  for (Eigen::Vector3d& x : mirrored.particles.positions) x.y() = -x.y();
+  DrumAnalysis mirrored_out;
+  ASSERT_TRUE(
+      AddWholeSurface({&mirrored}, options, radius, -30.0, 0.0, d, &mirrored_out).ok());
+  EXPECT_NEAR(mirrored_out.scalars.at("surface_angle_upper_end_deg"), -12.0, 1e-9);
+  EXPECT_NEAR(mirrored_out.scalars.at("surface_angle_lower_end_deg"), -20.0, 1e-9);
+  EXPECT_NEAR(mirrored_out.scalars.at("surface_s_shape_deg"), 14.0, 1e-9);
 }
 
 }  // namespace

@@ -74,11 +74,8 @@ absl::Status Reanalyse() {
   std::string prefix = absl::GetFlag(FLAGS_tables_prefix);
   if (prefix.empty() && output_stem.has_value()) prefix = *output_stem;
   if (!prefix.empty()) {
-    for (const auto& [suffix, text] :
-         {std::pair<std::string, const std::string*>{"profiles.csv", &analysis.profiles_csv},
-          {"boxes.csv", &analysis.boxes_csv},
-          {"surface.csv", &analysis.surface_csv}}) {
-      RETURN_IF_ERROR(WriteFileAtomically(absl::StrCat(prefix, ".", suffix), *text));
+    for (const auto& [suffix, text] : analysis.tables) {
+      RETURN_IF_ERROR(WriteFileAtomically(absl::StrCat(prefix, ".", suffix), text));
     }
   }
   if (!output_run.empty()) {

@@ -6,9 +6,12 @@
 Reads <stem>.profiles.csv and <stem>.boxes.csv beside the run file, the layer depths and fits
 from the run file's /results (h5py), and writes <stem>.profiles.png, <stem>.mu_i.png and, when
 the tables carry α, <stem>.alpha.png (Fig. C.5: α over the grid, with z_th and the depth where
-|γ̇^d|/2Ω = 1, and its width average against depth).
+|γ̇^d|/2Ω = 1, and its width average against depth) and, when <stem>.surface_profile.csv is
+there, <stem>.surface_profile.png (Fig. C.4: the whole surface and its departure from the central
+line).
 """
 import csv
+import os
 import sys
 
 import h5py
@@ -91,6 +94,32 @@ def main(run):
 
     if "alpha_deg" in boxes:
         plot_alpha(stem, boxes, prof, res)
+    if os.path.exists(stem + ".surface_profile.csv"):
+        plot_surface_profile(stem, read_csv(stem + ".surface_profile.csv"), res)
+
+
+def plot_surface_profile(stem, surface, res):
+    """Fig. C.4: the time-averaged whole surface and its departure from the central line."""
+    h = surface["h_over_d"]
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(5, 5), sharex=True,
+                                      gridspec_kw={"height_ratios": [2, 1]})
+    top.plot(h, surface["surface_height_over_d"], "o", ms=3, color="k")
+    slope = np.tan(np.radians(res["surface_angle_deg"]))
+    top.plot(h, res["surface_height_at_axis_diameters"] + slope * h, "-", lw=0.8,
+             color="tab:red", label=r"central line, $\theta_d$ = %.1f°" % res["surface_angle_deg"])
+    top.set_ylabel(r"surface height / $\bar d$")
+    top.set_aspect("equal", adjustable="datalim")
+    top.legend(fontsize=7)
+    bottom.plot(h, surface["departure_from_central_line_over_d"], "o-", ms=3, color="k")
+    bottom.axhline(0.0, color="tab:red", lw=0.8)
+    bottom.set_xlabel(r"$h/\bar d$ (horizontal, from the axis)")
+    bottom.set_ylabel(r"departure / $\bar d$")
+    if "surface_s_shape_deg" in res:
+        top.set_title("ends %.1f° (upper), %.1f° (lower); S-shape %.2f°"
+                      % (res["surface_angle_upper_end_deg"], res["surface_angle_lower_end_deg"],
+                         res["surface_s_shape_deg"]), fontsize=8)
+    fig.tight_layout()
+    fig.savefig(stem + ".surface_profile.png", dpi=120)
 
 
 def plot_alpha(stem, boxes, prof, res):
