@@ -66,3 +66,17 @@ cc_test(
         "@system_libs//:gtest_main",
     ],
 )
+
+cc_test(
+    name = "steady_stop_test",
+    size = "small",
+    srcs = ["steady_stop_test.cc"],
+    data = ["//studies/sim2real:configs/drum_fast.pbtxt"],
+    deps = [
+        "//granular/sim:steady_window",
+        "//granular/sim:study_config",
+        "//granular/sim:study_runner",
+        "@system_libs//:eigen",
+        "@system_libs//:gtest_main",
+    ],
+)

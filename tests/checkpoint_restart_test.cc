@@ -52,6 +52,9 @@ TEST(CheckpointRestartTest, RestartedRunIsBitIdentical) {
     EXPECT_TRUE(SameBytes(a.contacts.tangential_forces, b.contacts.tangential_forces));
   }
   EXPECT_TRUE(SameBytes(restarted->time_series.times, uninterrupted->time_series.times));
+  EXPECT_TRUE(SameBytes(restarted->stage_start_times_s, uninterrupted->stage_start_times_s));
+  EXPECT_EQ(restarted->stage_end_reasons, uninterrupted->stage_end_reasons);
+  EXPECT_EQ(uninterrupted->stage_end_reasons, (std::vector<std::string>{"duration", "duration"}));
   ASSERT_EQ(restarted->time_series.samples.size(), uninterrupted->time_series.samples.size());
   for (size_t k = 0; k < restarted->time_series.samples.size(); ++k) {
     EXPECT_TRUE(SameBytes(restarted->time_series.samples[k], uninterrupted->time_series.samples[k]));

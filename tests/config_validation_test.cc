@@ -67,6 +67,57 @@ TEST(ConfigValidationTest, RestitutionOutOfRange) {
 }
 
 // k_n = 3185 N/m and the lightest bead (d = 1 mm) give t_c ~ 3.8e-5 s: 1e-5 s exceeds t_c/5.
+// The fixture's collapse stage (0.02 s) with a steady stop about the x axis; the fixture
+// samples every 0.002 s.
+proto::Study WithSteadyStop() {
+  proto::Study study = Valid();
+  proto::SteadyStop* steady = study.mutable_stages(1)->mutable_until_steady();
+  steady->set_window_s(0.01);
+  steady->set_max_tilt_change_deg(1.0);
+  steady->set_max_kinetic_energy_relative_change(0.2);
+  steady->mutable_axis()->set_x(1.0);
+  return study;
+}
+
+TEST(ConfigValidationTest, SteadyStopFixtureIsValid) {
+  EXPECT_TRUE(ValidateStudy(WithSteadyStop()).ok()) << ValidateStudy(WithSteadyStop());
+}
+
+TEST(ConfigValidationTest, SteadyStopWindowNeedsTwoSamplesPerHalfAndFitsTheStage) {
+  proto::Study study = WithSteadyStop();
+  study.mutable_stages(1)->mutable_until_steady()->set_window_s(0.006);
+  ExpectRejected(study, "stages[1].until_steady.window_s", "0.006");
+  study.mutable_stages(1)->mutable_until_steady()->set_window_s(0.03);
+  ExpectRejected(study, "stages[1].until_steady.window_s", "[0.008, 0.02]");
+  study = WithSteadyStop();
+  study.mutable_output()->set_time_series_interval_s(0.0);
+  ExpectRejected(study, "output.time_series_interval_s", "stages[1].until_steady");
+}
+
+TEST(ConfigValidationTest, SteadyStopTolerancesAndAxis) {
+  proto::Study study = WithSteadyStop();
+  study.mutable_stages(1)->mutable_until_steady()->set_max_tilt_change_deg(0.0);
+  ExpectRejected(study, "stages[1].until_steady.max_tilt_change_deg", "got 0");
+  study = WithSteadyStop();
+  study.mutable_stages(1)->mutable_until_steady()->set_max_kinetic_energy_relative_change(-0.1);
+  ExpectRejected(study, "stages[1].until_steady.max_kinetic_energy_relative_change", "-0.1");
+  study = WithSteadyStop();
+  study.mutable_stages(1)->mutable_until_steady()->clear_axis();
+  ExpectRejected(study, "stages[1].until_steady.axis", "non-zero");
+  study = WithSteadyStop();
+  study.mutable_stages(1)->mutable_until_steady()->mutable_axis()->set_x(0.0);
+  study.mutable_stages(1)->mutable_until_steady()->mutable_axis()->set_z(2.0);  // along gravity
+  ExpectRejected(study, "gravity_m_per_s2", "not parallel");
+}
+
+TEST(ConfigValidationTest, FramesStartStageMustNameAStage) {
+  proto::Study study = Valid();
+  study.mutable_output()->set_frames_start_stage("collapse");
+  EXPECT_TRUE(ValidateStudy(study).ok());
+  study.mutable_output()->set_frames_start_stage("sampling");
+  ExpectRejected(study, "output.frames_start_stage", "'sampling'");
+}
+
 TEST(ConfigValidationTest, TimeStepAboveStabilityBound) {
   proto::Study study = Valid();
   study.mutable_integrator()->set_time_step_s(1e-5);

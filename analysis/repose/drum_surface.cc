@@ -17,18 +17,18 @@ absl::StatusOr<DrumSurfaceColumns> SurfaceColumns(const Snapshot& snapshot,
       !(options.half_span > options.column_width) || !(options.drum_width > 0.0) ||
       !(options.top_coverage > 0.0)) {
     return absl::InvalidArgumentError(absl::StrCat(
-        "DrumSurfaceLine: need mean_diameter > 0, column_width > 0, half_span > column_width, "
+        "SurfaceColumns: need mean_diameter > 0, column_width > 0, half_span > column_width, "
         "drum_width > 0 and top_coverage > 0 (got ", options.mean_diameter, ", ",
         options.column_width, ", ", options.half_span, ", ", options.drum_width, ", ",
         options.top_coverage, ")"));
   }
   if (options.axis_W.norm() == 0.0) {
-    return absl::InvalidArgumentError("DrumSurfaceLine: axis_W must be non-zero");
+    return absl::InvalidArgumentError("SurfaceColumns: axis_W must be non-zero");
   }
   const Eigen::Vector3d axis = options.axis_W.normalized();
   const Eigen::Vector3d up_raw = options.up_W - options.up_W.dot(axis) * axis;
   if (up_raw.norm() < 1e-9 * std::max(1.0, options.up_W.norm())) {
-    return absl::InvalidArgumentError("DrumSurfaceLine: up_W must not be parallel to the axis");
+    return absl::InvalidArgumentError("SurfaceColumns: up_W must not be parallel to the axis");
   }
   DrumSurfaceColumns out;
   out.up_W = up_raw.normalized();
@@ -73,7 +73,7 @@ absl::StatusOr<DrumSurface> FitSurfaceLine(const DrumSurfaceColumns& columns, do
   }
   if (xs.size() < 3) {
     return absl::FailedPreconditionError(absl::StrCat(
-        "DrumSurfaceLine: only ", xs.size(), " of ", columns.column_count, " columns in [", h_min,
+        "FitSurfaceLine: only ", xs.size(), " of ", columns.column_count, " columns in [", h_min,
         ", ", h_max, "] m hold ", columns.rank, " particles; need >= 3"));
   }
   absl::StatusOr<FitResult> fit = FitStraightLine(xs, ys);

@@ -128,11 +128,31 @@ cc_library(
     deps = [
         ":build_system",
         ":checkpoint",
+        ":steady_window",
         "//granular/common:status_macros",
+        "//granular/io:run_metadata",
         "//granular/io:snapshot",
         "//proto:granular_cc_proto",
         "@system_libs//:absl",
         "@system_libs//:protobuf",
+    ],
+)
+
+cc_library(
+    name = "steady_window",
+    srcs = ["steady_window.cc"],
+    hdrs = ["steady_window.h"],
+    deps = ["@system_libs//:eigen"],
+)
+
+cc_test(
+    name = "steady_window_test",
+    size = "small",
+    srcs = ["steady_window_test.cc"],
+    deps = [
+        ":steady_window",
+        "@system_libs//:eigen",
+        "@system_libs//:gtest_main",
     ],
 )
 

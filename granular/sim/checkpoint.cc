@@ -9,8 +9,9 @@
 namespace granular {
 namespace {
 
-// Version 2 appended the membranes' bond shear springs.
-constexpr char kMagic[8] = {'G', 'R', 'N', 'C', 'K', 'P', 'T', '2'};
+// Version 2 appended the membranes' bond shear springs; version 3 the runner's stage start times
+// and end reasons.
+constexpr char kMagic[8] = {'G', 'R', 'N', 'C', 'K', 'P', 'T', '3'};
 
 void PutRecordLists(const std::vector<std::vector<LevelSetContactRecord>>& lists,
                     ByteWriter& out) {

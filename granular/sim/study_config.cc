@@ -39,6 +39,38 @@ absl::Status Range(bool ok, const std::string& field, const std::string& range, 
                                                  unit.empty() ? "" : " ", unit, ", got ", value));
 }
 
+// The steady stop needs a tilt that exists (gravity not along the axis) and at least two
+// time-series samples in each half of its window.
+absl::Status ValidateSteadyStop(const proto::Study& study, int i) {
+  const proto::SteadyStop& steady = study.stages(i).until_steady();
+  const std::string path = absl::StrCat("stages[", i, "].until_steady");
+  const double interval = study.output().time_series_interval_s();
+  RETURN_IF_ERROR(Range(interval > 0.0, "output.time_series_interval_s",
+                        absl::StrCat("> 0 when ", path, " is set"), interval, "s"));
+  RETURN_IF_ERROR(Range(steady.window_s() >= 4.0 * interval &&
+                            steady.window_s() <= study.stages(i).duration_s(),
+                        path + ".window_s",
+                        absl::StrCat("in [4 output.time_series_interval_s, stages[", i,
+                                     "].duration_s] = [", 4.0 * interval, ", ",
+                                     study.stages(i).duration_s(), "]"),
+                        steady.window_s(), "s"));
+  RETURN_IF_ERROR(Range(steady.max_tilt_change_deg() > 0.0, path + ".max_tilt_change_deg", "> 0",
+                        steady.max_tilt_change_deg(), "deg"));
+  RETURN_IF_ERROR(Range(steady.max_kinetic_energy_relative_change() > 0.0,
+                        path + ".max_kinetic_energy_relative_change", "> 0",
+                        steady.max_kinetic_energy_relative_change()));
+  const proto::Vector3& a = steady.axis();
+  const proto::Vector3& g = study.gravity_m_per_s2();
+  const double axis_norm = std::sqrt(a.x() * a.x() + a.y() * a.y() + a.z() * a.z());
+  RETURN_IF_ERROR(Range(axis_norm > 0.0, path + ".axis", "non-zero (|axis| > 0)", axis_norm));
+  const double gravity_norm = std::sqrt(g.x() * g.x() + g.y() * g.y() + g.z() * g.z());
+  const double along = std::abs(a.x() * g.x() + a.y() * g.y() + a.z() * g.z()) / axis_norm;
+  const double normal = std::sqrt(std::max(0.0, gravity_norm * gravity_norm - along * along));
+  return Range(normal > 1e-9 * std::max(gravity_norm, 1.0), "gravity_m_per_s2",
+               absl::StrCat("not parallel to ", path, ".axis (component normal to the axis > 0)"),
+               normal, "m/s^2");
+}
+
 // An unset clip (radius 0) is allowed; a set one needs a positive radius and a non-zero axis.
 absl::Status ValidateCylinderClip(const proto::CylinderClip& clip, const std::string& path) {
   if (clip.radius_m() == 0.0) return absl::OkStatus();
@@ -552,6 +584,20 @@ absl::Status ValidateStudy(const proto::Study& study) {
     RETURN_IF_ERROR(Range(study.stages(i).stop_below_kinetic_energy_per_particle_j() >= 0.0,
                           absl::StrCat("stages[", i, "].stop_below_kinetic_energy_per_particle_j"),
                           ">= 0", study.stages(i).stop_below_kinetic_energy_per_particle_j(), "J"));
+    if (study.stages(i).has_until_steady()) {
+      RETURN_IF_ERROR(ValidateSteadyStop(study, i));
+    }
+  }
+  if (!study.output().frames_start_stage().empty()) {
+    bool found = false;
+    for (const proto::Stage& stage : study.stages()) {
+      found |= stage.name() == study.output().frames_start_stage();
+    }
+    if (!found) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("output.frames_start_stage = '", study.output().frames_start_stage(),
+                       "' names no stage (stages[].name)"));
+    }
   }
   if (study.output().path().empty()) {
     return absl::InvalidArgumentError("output.path must be set, got ''");

@@ -6,11 +6,13 @@
 #include <cmath>
 #include <cstdio>
 
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "google/protobuf/text_format.h"
 #include "granular/common/status_macros.h"
 #include "granular/sim/checkpoint.h"
+#include "granular/sim/steady_window.h"
 
 namespace granular {
 namespace {
@@ -45,7 +47,77 @@ std::vector<double> Sample(const DemSystem& system) {
           com.y(), com.z(), static_cast<double>(system.ContactCount()), system.MaxSpeed()};
 }
 
+Eigen::Vector3d ToVector(const proto::Vector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
+
+// The steady stop's window over the time series recorded so far (columns as in Sample()).
+std::optional<WindowChange> SteadyChange(const proto::Study& study, const proto::SteadyStop& steady,
+                                         const TimeSeries& series) {
+  const Eigen::Vector3d axis_point = ToVector(steady.axis_point_m());
+  const Eigen::Vector3d axis = ToVector(steady.axis());
+  const Eigen::Vector3d gravity = ToVector(study.gravity_m_per_s2());
+  const double last = series.times.back();
+  size_t first = series.times.size() - 1;
+  // One sample at or before the window's start tells TrailingWindowChange the series reaches it.
+  while (first > 0 && series.times[first] > last - steady.window_s()) --first;
+  std::vector<double> times, tilt, energy;
+  for (size_t k = first; k < series.times.size(); ++k) {
+    const std::vector<double>& sample = series.samples[k];
+    times.push_back(series.times[k]);
+    tilt.push_back(TiltAboutAxisDeg(Eigen::Vector3d(sample[3], sample[4], sample[5]), axis_point,
+                                    axis, gravity));
+    energy.push_back(sample[0]);
+  }
+  return TrailingWindowChange(times, tilt, energy, steady.window_s());
+}
+
 }  // namespace
+
+std::optional<double> StageStartTime(const proto::Study& study, const RunRecord& record,
+                                     const std::string& stage_name) {
+  for (int i = 0; i < study.stages_size(); ++i) {
+    if (study.stages(i).name() != stage_name) continue;
+    if (i >= static_cast<int>(record.stage_start_times_s.size())) return std::nullopt;
+    return record.stage_start_times_s[i];
+  }
+  return std::nullopt;
+}
+
+absl::StatusOr<double> SamplingStartTime(const proto::Study& study, const RunRecord& record) {
+  if (const auto it = study.analysis_parameters().find("sample_start_time_s");
+      it != study.analysis_parameters().end()) {
+    return it->second;
+  }
+  if (const std::optional<double> start = StageStartTime(study, record, "sample")) return *start;
+  return absl::InvalidArgumentError(
+      "the sampling start is unknown: set analysis_parameters[\"sample_start_time_s\"] or give "
+      "the study a stage named \"sample\" (and analyse a run that reached it)");
+}
+
+void PutStageRecords(const proto::Study& study, const RunRecord& record, RunMetadata& metadata) {
+  for (size_t i = 0; i < record.stage_start_times_s.size() &&
+                     i < static_cast<size_t>(study.stages_size());
+       ++i) {
+    const std::string key = absl::StrCat("stage.", study.stages(i).name());
+    metadata.extra[key + ".start_time_s"] = absl::StrFormat("%.17g", record.stage_start_times_s[i]);
+    if (i < record.stage_end_reasons.size()) {
+      metadata.extra[key + ".ended_by"] = record.stage_end_reasons[i];
+    }
+  }
+}
+
+void GetStageRecords(const proto::Study& study, const RunMetadata& metadata, RunRecord& record) {
+  record.stage_start_times_s.clear();
+  record.stage_end_reasons.clear();
+  for (const proto::Stage& stage : study.stages()) {
+    const std::string key = absl::StrCat("stage.", stage.name());
+    const auto start = metadata.extra.find(key + ".start_time_s");
+    double value = 0.0;
+    if (start == metadata.extra.end() || !absl::SimpleAtod(start->second, &value)) return;
+    record.stage_start_times_s.push_back(value);
+    const auto reason = metadata.extra.find(key + ".ended_by");
+    record.stage_end_reasons.push_back(reason == metadata.extra.end() ? "" : reason->second);
+  }
+}
 
 absl::StatusOr<RunRecord> RunStudy(const proto::Study& study, const RunOptions& options) {
   ASSIGN_OR_RETURN(BuiltSystem built, BuildSystem(study, options.base_dir, options.threads));
@@ -106,6 +178,12 @@ absl::StatusOr<RunRecord> RunStudy(const proto::Study& study, const RunOptions& 
       record.time_series.samples.emplace_back();
       ok = in.GetVector(record.time_series.samples.back());
     }
+    uint64_t reason_count = 0;
+    ok = ok && in.GetVector(record.stage_start_times_s) && in.Get(reason_count);
+    for (uint64_t k = 0; ok && k < reason_count; ++k) {
+      record.stage_end_reasons.emplace_back();
+      ok = in.GetString(record.stage_end_reasons.back());
+    }
     if (!ok || !in.at_end()) {
       return absl::DataLossError(
           absl::StrCat("checkpoint '", options.checkpoint_path, "' is corrupt"));
@@ -114,6 +192,8 @@ absl::StatusOr<RunRecord> RunStudy(const proto::Study& study, const RunOptions& 
   } else {
     system.Initialize();
     start_stage(0);
+    record.stage_start_times_s.push_back(system.time());
+    record.stage_end_reasons.emplace_back();
     record.time_series.times.push_back(system.time());
     record.time_series.samples.push_back(Sample(system));
   }
@@ -128,6 +208,9 @@ absl::StatusOr<RunRecord> RunStudy(const proto::Study& study, const RunOptions& 
     out.PutVector(record.time_series.times);
     out.Put<uint64_t>(record.time_series.samples.size());
     for (const auto& sample : record.time_series.samples) out.PutVector(sample);
+    out.PutVector(record.stage_start_times_s);
+    out.Put<uint64_t>(record.stage_end_reasons.size());
+    for (const std::string& reason : record.stage_end_reasons) out.PutString(reason);
     return WriteCheckpointFile(options.checkpoint_path, fingerprint, out.bytes());
   };
 
@@ -138,11 +221,21 @@ absl::StatusOr<RunRecord> RunStudy(const proto::Study& study, const RunOptions& 
   Clock::time_point last_report = started;
   const int64_t first_step = system.step_count();
   const int32_t free_count = system.free_particle_count();
+  int32_t frames_stage = -1;
+  for (int i = 0; i < study.stages_size(); ++i) {
+    if (study.stages(i).name() == study.output().frames_start_stage()) frames_stage = i;
+  }
 
   while (runner.stage < study.stages_size()) {
     const proto::Stage& stage = study.stages(runner.stage);
     const int64_t stage_end = runner.stage_start_step + stage_steps[runner.stage];
     bool stage_done = system.step_count() >= stage_end;
+    // Both stops wait for the stage's minimum duration: a stage that starts at rest (a poured
+    // column before release) would otherwise stop at its first sample.
+    const auto past_minimum = [&](int64_t step) {
+      return (step - runner.stage_start_step) * dt >= stage.minimum_duration_s() - 0.5 * dt;
+    };
+    std::string end_reason = "duration";
     while (!stage_done) {
       const int64_t next = system.step_count() + 1;
       const bool checkpoint_now = checkpoint_every > 0 && next % checkpoint_every == 0;
@@ -156,28 +249,53 @@ absl::StatusOr<RunRecord> RunStudy(const proto::Study& study, const RunOptions& 
                                              : ""));
       }
       const int64_t step = system.step_count();
-      if (step % sample_every == 0) {
+      const bool sample_now = step % sample_every == 0;
+      if (sample_now) {
         record.time_series.times.push_back(system.time());
         record.time_series.samples.push_back(Sample(system));
         const double threshold = stage.stop_below_kinetic_energy_per_particle_j();
-        // A stage that starts at rest (a poured column before release) would otherwise stop at
-        // its first sample; the criterion only applies after the stage's minimum duration.
-        const bool past_minimum =
-            (step - runner.stage_start_step) * dt >= stage.minimum_duration_s() - 0.5 * dt;
-        if (threshold > 0.0 && past_minimum &&
+        if (threshold > 0.0 && past_minimum(step) &&
             record.time_series.samples.back()[0] / free_count < threshold) {
           stage_done = true;
+          end_reason = "kinetic_energy";
         }
       }
+      // Checked at every sample and on the very step the minimum is reached, so a run already
+      // steady then ends its stage exactly where a fixed stage of the minimum's length would.
+      if (!stage_done && stage.has_until_steady() && past_minimum(step) &&
+          (sample_now || !past_minimum(step - 1))) {
+        const std::optional<WindowChange> change =
+            SteadyChange(study, stage.until_steady(), record.time_series);
+        if (change.has_value() &&
+            IsSteady(*change, stage.until_steady().max_tilt_change_deg(),
+                     stage.until_steady().max_kinetic_energy_relative_change())) {
+          stage_done = true;
+          end_reason = "steady";
+          if (progress) {
+            std::fprintf(stderr,
+                         "%s[%s] steady at t = %.4f s: over the last %.4g s the tilt changed by "
+                         "%.3f deg and the kinetic energy by %.1f %%\n",
+                         terminal ? "\n" : "", stage.name().c_str(), system.time(),
+                         stage.until_steady().window_s(), change->tilt_change_deg,
+                         100.0 * change->kinetic_energy_relative_change);
+          }
+        }
+      }
+      if (step >= stage_end) stage_done = true;
+      const bool frames_on =
+          frames_stage < 0 || runner.stage >= frames_stage ||
+          (stage_done && runner.stage + 1 == frames_stage);
       // Half a step of slack so a start time on a frame step is kept despite rounding.
-      if (frame_every > 0 && step % frame_every == 0 &&
+      if (frame_every > 0 && step % frame_every == 0 && frames_on &&
           system.time() >= study.output().frames_start_time_s() - 0.5 * dt) {
         record.frames.push_back(system.MakeSnapshot(with_contacts));
       }
-      if (step >= stage_end) stage_done = true;
+      if (stage_done) record.stage_end_reasons.back() = end_reason;
       if (stage_done && runner.stage + 1 < study.stages_size()) {
         runner.stage_start_step = step;
         start_stage(runner.stage + 1);
+        record.stage_start_times_s.push_back(system.time());
+        record.stage_end_reasons.emplace_back();
       }
       if (stage_done) ++runner.stage;
       if (checkpoint_now && write_checkpoints) RETURN_IF_ERROR(write_checkpoint());

@@ -4,10 +4,12 @@
 #define GRANULAR_SIM_STUDY_RUNNER_H_
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "granular/io/run_metadata.h"
 #include "granular/io/snapshot.h"
 #include "granular/sim/build_system.h"
 #include "proto/study.pb.h"
@@ -39,7 +41,29 @@ struct RunRecord {
   int64_t particle_steps = 0;
   double wall_seconds = 0.0;
   bool aborted = false;          // abort_after_step reached
+  // Per stage started, in order: the time it began [s] and what ended it ("duration",
+  // "kinetic_energy", "steady"; "" while it runs or when the run was aborted in it).
+  std::vector<double> stage_start_times_s;
+  std::vector<std::string> stage_end_reasons;
 };
+
+// When the stage of this name began in the run; nullopt if the study has no such stage or the
+// run never reached it.
+std::optional<double> StageStartTime(const proto::Study& study, const RunRecord& record,
+                                     const std::string& stage_name);
+
+// When a study's sampling began: analysis_parameters["sample_start_time_s"] where the config
+// fixes it, else when its stage named "sample" began (the stage before may end on a steady
+// stop). An error naming both when neither is known.
+absl::StatusOr<double> SamplingStartTime(const proto::Study& study, const RunRecord& record);
+
+// The stage records in a run file's metadata (keys "stage.<name>.start_time_s", exact to the
+// bit, and "stage.<name>.ended_by"), so a re-analysis sees where each stage began.
+void PutStageRecords(const proto::Study& study, const RunRecord& record, RunMetadata& metadata);
+// Fills record.stage_start_times_s / stage_end_reasons for the stages the metadata names, in
+// the study's order, up to the first it lacks (a run file written before stages were recorded
+// yields none).
+void GetStageRecords(const proto::Study& study, const RunMetadata& metadata, RunRecord& record);
 
 absl::StatusOr<RunRecord> RunStudy(const proto::Study& study, const RunOptions& options);
 

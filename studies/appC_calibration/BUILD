@@ -48,6 +48,7 @@ cc_library(
     srcs = ["drum_calibration_observables.cc"],
     hdrs = ["drum_calibration_observables.h"],
     deps = [
+        "//granular/common:status_macros",
         "//analysis/coarse_grain:wall_velocity",
         "//analysis/layers",
         "//analysis/repose:drum_surface",

@@ -11,6 +11,7 @@
 #include "analysis/repose/dynamic_angle.h"
 #include "analysis/table/table.h"
 #include "granular/common/constants.h"
+#include "granular/common/status_macros.h"
 
 namespace granular {
 namespace {
@@ -25,13 +26,11 @@ Eigen::Vector3d ToEigen(const proto::Vector3& v) { return Eigen::Vector3d(v.x(),
 absl::StatusOr<DrumCalibration> AnalyseDrumCalibration(const proto::Study& study,
                                                        const RunRecord& record) {
   const auto& parameters = study.analysis_parameters();
-  for (const char* key : {"sample_start_time_s", "analysis_origin_x_m"}) {
-    if (parameters.find(key) == parameters.end()) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("analysis_parameters[\"", key, "\"] is required by the drum calibration"));
-    }
+  if (parameters.find("analysis_origin_x_m") == parameters.end()) {
+    return absl::InvalidArgumentError(
+        "analysis_parameters[\"analysis_origin_x_m\"] is required by the drum calibration");
   }
-  const double sample_start = parameters.at("sample_start_time_s");
+  ASSIGN_OR_RETURN(const double sample_start, SamplingStartTime(study, record));
   const proto::Wall* mantle = nullptr;
   const proto::Wall* front = nullptr;
   for (const proto::Wall& wall : study.walls()) {

@@ -13,7 +13,8 @@
 //    (analysis/layers: FitExponentialVelocityLayer from the depth of the maximum).
 //
 // The config must have a rotating wall "mantle" and a plane wall "front", and the analysis
-// parameters of studies/ch3_rotating_drum (sample_start_time_s, analysis_origin_x_m, ...);
+// parameters of studies/ch3_rotating_drum (analysis_origin_x_m, ...; the sampling starts where
+// the stage "sample" began unless analysis_parameters["sample_start_time_s"] says otherwise);
 // the calibration runs the ch3 walled drum configs (W ≈ 21 d̄, wall friction 0.4) at the three
 // experimental speeds 2.59, 5.73, 11.23 °/s.
 #ifndef STUDIES_APPC_CALIBRATION_DRUM_CALIBRATION_OBSERVABLES_H_

@@ -9,6 +9,7 @@ cc_library(
     srcs = ["drum_observables.cc"],
     hdrs = ["drum_observables.h"],
     deps = [
+        "//granular/common:status_macros",
         "//analysis/coarse_grain",
         "//analysis/fit:model_fits",
         "//analysis/layers",

@@ -19,6 +19,7 @@
 #include "analysis/repose/drum_surface.h"
 #include "analysis/table/table.h"
 #include "granular/common/constants.h"
+#include "granular/common/status_macros.h"
 
 namespace granular {
 namespace {
@@ -151,20 +152,19 @@ absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const Run
   std::map<std::string, double>& s = out.scalars;
   const double d = record.info.mean_diameter;
 
-  double values[11];
-  const char* keys[11] = {"sample_start_time_s",          "drum_radius_m",
-                          "bed_width_m",                  "analysis_origin_x_m",
-                          "grid_x_first_diameters",       "grid_x_last_diameters",
-                          "grid_depth_above_axis_diameters", "grid_max_depth_diameters",
-                          "box_length_y_diameters",       "surface_half_span_diameters",
-                          "paper_speed_deg_per_s"};
-  for (int k = 0; k < 11; ++k) {
+  double values[10];
+  const char* keys[10] = {"drum_radius_m",                "bed_width_m",
+                          "analysis_origin_x_m",          "grid_x_first_diameters",
+                          "grid_x_last_diameters",        "grid_depth_above_axis_diameters",
+                          "grid_max_depth_diameters",     "box_length_y_diameters",
+                          "surface_half_span_diameters",  "paper_speed_deg_per_s"};
+  for (int k = 0; k < 10; ++k) {
     absl::StatusOr<double> value = Parameter(study, keys[k]);
     if (!value.ok()) return value.status();
     values[k] = *value;
   }
-  const double sample_start = values[0], drum_radius = values[1], bed_width = values[2];
-  const double origin_x = values[3];
+  const double drum_radius = values[0], bed_width = values[1];
+  const double origin_x = values[2];
   // Optional: L_x = L_z of the boxes (§3.3: 2 d̄; the thesis checked d̄ and 3 d̄). A box as thick
   // as the collisional layer would average it away, hence the upper bound.
   double box_length_xz = 2.0;
@@ -177,6 +177,8 @@ absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const Run
           ": must lie in [0.5, 5] (mean diameters)"));
     }
   }
+  // After the config's own parameters: those are wrong whatever run is analysed.
+  ASSIGN_OR_RETURN(const double sample_start, SamplingStartTime(study, record));
 
   // Drum rotation from the mantle wall; solid density from the free beads' material.
   const proto::Wall* mantle = nullptr;
@@ -200,7 +202,7 @@ absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const Run
                                 study.gravity_m_per_s2().z());
   const double g = gravity.norm();
   s["drum_speed_deg_per_s"] = omega / kDegreesToRadians;
-  s["paper_speed_deg_per_s"] = values[10];
+  s["paper_speed_deg_per_s"] = values[9];
   s["froude_number"] = omega * omega * drum_radius / g;
   s["drum_diameter_diameters"] = 2.0 * drum_radius / d;
 
@@ -211,7 +213,8 @@ absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const Run
   if (frames.size() < 4) {
     return absl::FailedPreconditionError(absl::StrCat(
         "drum analysis: ", frames.size(), " frames at t >= ", sample_start,
-        " s; need >= 4 (set output.frame_interval_s and frames_start_time_s)"));
+        " s; need >= 4 (set output.frame_interval_s and output.frames_start_stage or ",
+        "frames_start_time_s)"));
   }
   s["sample_frames"] = static_cast<double>(frames.size());
   s["sample_window_s"] = frames.back()->time - frames.front()->time;
@@ -235,7 +238,7 @@ absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const Run
   surface_options.up_W = -gravity / g;
   surface_options.mean_diameter = d;
   surface_options.column_width = d;
-  surface_options.half_span = values[9] * d;
+  surface_options.half_span = values[8] * d;
   surface_options.drum_width = bed_width;
   std::vector<double> angles, heights;
   analysis::Table surface_table({"time_s", "surface_angle_deg", "surface_height_at_axis_m"});
@@ -299,12 +302,12 @@ absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const Run
   // 5. Coarse-grained fields.
   analysis::CoarseGrainGrid grid;
   grid.frame = *frame;
-  for (int k = static_cast<int>(values[4]); k <= static_cast<int>(values[5]); ++k)
+  for (int k = static_cast<int>(values[3]); k <= static_cast<int>(values[4]); ++k)
     grid.x_values.push_back(k * d);
-  for (int k = -static_cast<int>(values[6]); k <= static_cast<int>(values[7]); ++k)
+  for (int k = -static_cast<int>(values[5]); k <= static_cast<int>(values[6]); ++k)
     grid.z_values.push_back(k * d);
   grid.y_center = 0.0;
-  grid.box_size = Eigen::Vector3d(box_length_xz * d, values[8] * d, box_length_xz * d);
+  grid.box_size = Eigen::Vector3d(box_length_xz * d, values[7] * d, box_length_xz * d);
   analysis::CoarseGrainOptions options;
   options.mean_diameter = d;
   options.solid_density = solid_density;

@@ -5,8 +5,11 @@
 // degrees, as the thesis plots them).
 //
 // PROCEDURE (every step is a library function under analysis/):
-//  1. Sampling frames: those at t >= analysis_parameters["sample_start_time_s"] (the config sets
-//     output.frames_start_time_s to the same time).
+//  1. Sampling frames: those from the sampling start on (granular/sim:study_runner
+//     SamplingStartTime: when the stage "sample" began, the spin-up before it ending once steady
+//     or after its longest duration; analysis_parameters["sample_start_time_s"] overrides it, as in
+//     configs written before the steady stop). The configs keep frames from that stage on
+//     (output.frames_start_stage).
 //  2. Free surface per frame (analysis/repose:drum_surface) over |h| <= surface_half_span about
 //     the drum axis; θ_d = mean over frames. The whole surface (App. C, Fig. C.4, the "S-shape"):
 //     the same columns over |h| <= kSurfaceProfileReach R, a line fitted per frame to each end

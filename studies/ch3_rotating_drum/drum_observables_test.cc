@@ -43,6 +43,30 @@ TEST(DrumObservablesTest, MissingRequiredParameterIsNamed) {
             std::string::npos);
 }
 
+// The configs leave the sampling start to the run: where its stage "sample" began.
+TEST(DrumObservablesTest, SamplingStartsWhereTheRunsSampleStageBegan) {
+  absl::StatusOr<proto::Study> study = LoadStudy(kCiConfig);
+  ASSERT_TRUE(study.ok()) << study.status();
+  ASSERT_EQ(study->analysis_parameters().count("sample_start_time_s"), 0u);
+  absl::StatusOr<DrumAnalysis> analysis = AnalyseDrumRun(*study, RunRecord{});
+  ASSERT_FALSE(analysis.ok());
+  EXPECT_NE(std::string(analysis.status().message()).find("sample_start_time_s"),
+            std::string::npos)
+      << analysis.status();
+  RunRecord record;
+  record.stage_start_times_s = {0.0, 0.3, 1.625};
+  analysis = AnalyseDrumRun(*study, record);
+  ASSERT_FALSE(analysis.ok());
+  EXPECT_NE(std::string(analysis.status().message()).find("0 frames at t >= 1.625"),
+            std::string::npos)
+      << analysis.status();
+  (*study->mutable_analysis_parameters())["sample_start_time_s"] = 2.5;  // an override wins
+  analysis = AnalyseDrumRun(*study, record);
+  EXPECT_NE(std::string(analysis.status().message()).find("0 frames at t >= 2.5"),
+            std::string::npos)
+      << analysis.status();
+}
+
 // An allowed value passes the parameter checks; with no frames the analysis then stops on the
 // sampling window, not on the box.
 TEST(DrumObservablesTest, AllowedBoxLengthPassesTheParameterCheck) {

@@ -59,6 +59,7 @@ absl::Status Reanalyse() {
   ASSIGN_OR_RETURN(record.info.mean_diameter, extra("mean_diameter_m"));
   ASSIGN_OR_RETURN(record.info.normal_stiffness, extra("normal_stiffness_n_per_m"));
   ASSIGN_OR_RETURN(record.info.time_step, extra("time_step_s"));
+  GetStageRecords(study, reader.metadata(), record);
   for (int i = 0; i < reader.frame_count(); ++i) {
     ASSIGN_OR_RETURN(Snapshot frame, reader.ReadFrame(i));
     record.frames.push_back(std::move(frame));

@@ -11,27 +11,22 @@ z_surf <= z <= z_3 (from the run file's /results and <stem>.profiles.csv beside 
 (median and range), the log-log slope and correlation of δθ against a_c √N, a_c, N and δθ at
 both ends of the plateau z_1..z_2, and the mean α (App. C.5) above and below z_th.
 """
-import csv
 import sys
 
-import h5py
 import numpy as np
 
-
-def column(rows, key):
-    return np.array([float(r[key]) if r[key] not in ("", "-") else np.nan for r in rows])
+from drum_tables import read_csv, read_results, run_stem
 
 
 def report(run):
-    stem = run[:-3] if run.endswith(".h5") else run
-    rows = list(csv.DictReader(open(stem + ".profiles.csv")))
-    z = column(rows, "z_over_d")
-    delta_theta = column(rows, "delta_theta_deg")
-    anisotropy = column(rows, "contact_anisotropy")
-    contacts = column(rows, "contacts_per_box_frame")
-    alpha = column(rows, "alpha_deg")
-    with h5py.File(run, "r") as f:
-        res = {k: float(f["results"][k][()]) for k in f["results"]}
+    stem = run_stem(run)
+    profiles = read_csv(stem + ".profiles.csv")
+    z = profiles["z_over_d"]
+    delta_theta = profiles["delta_theta_deg"]
+    anisotropy = profiles["contact_anisotropy"]
+    contacts = profiles["contacts_per_box_frame"]
+    alpha = profiles["alpha_deg"]
+    res = read_results(run)
     z_surf, z_1, z_2 = res["z_surf_diameters"], res["z_1_diameters"], res["z_2_diameters"]
     z_3, z_th = res["z_3_diameters"], res["z_th_diameters"]
     sharpness = anisotropy * np.sqrt(contacts)

@@ -67,7 +67,11 @@ SCALES = {
                frame_interval_s=0.02, box_length_y_d=10, max_depth_d=21, surface_half_span_d=10,
                grid_above_d=5),
 }
-SPIN_UP_DEG = 90.0       # tilt to the dynamic angle (~30 deg) plus ~60 deg of stationary flow
+SPIN_UP_DEG = 90.0       # at least: tilt to the dynamic angle (~30 deg) plus ~60 deg of flow
+SPIN_UP_MAX_DEG = 360.0  # at most one turn; the spin-up ends earlier once steady:
+STEADY_WINDOW_DEG = 45.0  # over the last 45 deg (past the ~30 deg tilt-up at the 90 deg minimum),
+STEADY_MAX_TILT_CHANGE_DEG = 1.0     # the centre-of-mass tilt and the kinetic energy change by
+STEADY_MAX_KINETIC_ENERGY_CHANGE = 0.2  # no more than the sampling window's stationarity test allows
 MIN_SAMPLE_DEG = 60.0    # sampling window at least this much rotation ...
 ENGINE_SPEED = 2.0e6     # [particle-steps / s / core], measured (README)
 
@@ -120,6 +124,8 @@ def plan(case, scale_name, speed_paper, mu_r=MU_R):
                                         (math.pi * (D_MEAN / 2) ** 2))
     t_fill = max(0.3, 5 * math.sqrt(radius / G))
     t_spin = SPIN_UP_DEG / speed
+    t_spin_max = SPIN_UP_MAX_DEG / speed
+    t_steady_window = STEADY_WINDOW_DEG / speed
     t_sample = max(MIN_SAMPLE_DEG / speed, sc["min_sample_s"])
     dt = 0.1 * collision_time(sc["k_scale"])
     steps = (t_fill + t_spin + t_sample) / dt
@@ -127,7 +133,8 @@ def plan(case, scale_name, speed_paper, mu_r=MU_R):
     return dict(name=name, mu_r=mu_r, scale=scale_name, periodic=periodic, width0=width0, bed_width=bed_width,
                 x_low=x_low, wall_mu=wall_mu, radius=radius, speed=speed, speed_paper=speed_paper,
                 froude=froude, count=count, glued=glued_mantle + glued_rear, t_fill=t_fill,
-                t_spin=t_spin, t_sample=t_sample, dt=dt, steps=steps,
+                t_spin=t_spin, t_spin_max=t_spin_max, t_steady_window=t_steady_window,
+                t_sample=t_sample, dt=dt, steps=steps,
                 particle_steps=particle_steps, sc=sc)
 
 
@@ -163,9 +170,10 @@ def config_text(p):
                                                                 p["wall_mu"]), p["speed"], p["froude"]))
     a("# speed at D = 246 d), k_n = %.0e m g/d, dt = t_c/10 = %.3g s. ~%d free + ~%d glued beads;"
       % (sc["k_scale"], p["dt"], p["count"], p["glued"]))
-    a("# fill %.3g s, spin-up %.3g s (%.0f deg), sampling %.3g s: %.3g particle-steps "
-      "(~%.2g core-hours at %.0e particle-steps/s)." % (
-          p["t_fill"], p["t_spin"], SPIN_UP_DEG, p["t_sample"], p["particle_steps"],
+    a("# fill %.3g s, spin-up %.3g-%.3g s (%.0f-%.0f deg: ends once steady), sampling %.3g s: "
+      "%.3g particle-steps at the shortest spin-up (~%.2g core-hours at %.0e particle-steps/s)." % (
+          p["t_fill"], p["t_spin"], p["t_spin_max"], SPIN_UP_DEG, SPIN_UP_MAX_DEG, p["t_sample"],
+          p["particle_steps"],
           p["particle_steps"] / ENGINE_SPEED / 3600, ENGINE_SPEED))
     if p["mu_r"] != MU_R:
         a("# App. C.2 calibration variant: rolling friction mu_r = %g (bead-bead and bead-glued-bead)"
@@ -242,12 +250,16 @@ def config_text(p):
         # would stop; overlaps in the stationary flow stay below ~0.05 r (README).
         a("guards { max_overlap_fraction_of_radius: %g }" % sc["overlap_guard"])
     a('stages { name: "fill" duration_s: %.9g }' % p["t_fill"])
-    a('stages { name: "spin_up" duration_s: %.9g }' % p["t_spin"])
+    # Spin-up until steady (README, "Stationarity criterion"): the tilt of the free beads' centre
+    # of mass about the drum axis is the surface angle of the half-filled bed.
+    a('stages { name: "spin_up" duration_s: %.9g minimum_duration_s: %.9g until_steady { '
+      'window_s: %.9g max_tilt_change_deg: %g max_kinetic_energy_relative_change: %g '
+      'axis_point_m { } axis { x: 1 } } }' % (
+          p["t_spin_max"], p["t_spin"], p["t_steady_window"], STEADY_MAX_TILT_CHANGE_DEG,
+          STEADY_MAX_KINETIC_ENERGY_CHANGE))
     a('stages { name: "sample" duration_s: %.9g }' % p["t_sample"])
-    t_start = p["t_fill"] + p["t_spin"]
-    a('output { path: "%s.h5" frame_interval_s: %.9g frames_start_time_s: %.9g write_contacts: true '
-      'time_series_interval_s: %.9g }' % (file_stem(p), sc["frame_interval_s"], t_start,
-                                          sc["frame_interval_s"]))
+    a('output { path: "%s.h5" frame_interval_s: %.9g frames_start_stage: "sample" write_contacts: true '
+      'time_series_interval_s: %.9g }' % (file_stem(p), sc["frame_interval_s"], sc["frame_interval_s"]))
     # Analysis (drum_observables.h): the sampling window, the bed and the §3.3 grid.
     x_mid = 0.5 * (p["x_low"] + p["width0"])
     half_w = 0.5 * p["bed_width"] / D_MEAN
@@ -258,7 +270,6 @@ def config_text(p):
     else:
         x_first, x_last = -3, 4  # thesis grid for W ~ 10 d
     params = [
-        ("sample_start_time_s", t_start),
         ("drum_radius_m", r),
         ("bed_width_m", p["bed_width"]),
         ("analysis_origin_x_m", x_mid),

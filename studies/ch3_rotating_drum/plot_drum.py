@@ -10,29 +10,22 @@ the tables carry α, <stem>.alpha.png (Fig. C.5: α over the grid, with z_th and
 there, <stem>.surface_profile.png (Fig. C.4: the whole surface and its departure from the central
 line).
 """
-import csv
 import os
 import sys
 
-import h5py
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-
-def read_csv(path):
-    rows = list(csv.DictReader(open(path)))
-    return {k: np.array([float(r[k]) if r[k] not in ("", "-") else np.nan for r in rows])
-            for k in rows[0]}
+from drum_tables import read_csv, read_results, run_stem
 
 
 def main(run):
-    stem = run[:-3] if run.endswith(".h5") else run
+    stem = run_stem(run)
     prof = read_csv(stem + ".profiles.csv")
     boxes = read_csv(stem + ".boxes.csv")
-    with h5py.File(run, "r") as f:
-        res = {k: float(f["results"][k][()]) for k in f["results"]}
+    res = read_results(run)
     z = prof["z_over_d"]
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(5, 7), sharex=True)
     top.semilogy(z, prof["speed_over_sqrt_gd"], "o", color="tab:red", ms=4)

@@ -9,7 +9,6 @@ Reads <prefix>.members.csv, .mu_i_points.csv and .creep_points.csv and the poole
 creep layers, (b) h_f = z_2 - z_surf (and z_th - z_surf: the thesis has z_2 = z_th, and z_th comes from the
 smoother |v| profile) and (c) I_th against the thesis speed, one line per case.
 """
-import csv
 import sys
 
 import h5py
@@ -18,14 +17,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
+from drum_tables import read_csv, run_stem
+
 THESIS = {"mu_s": 0.4148, "b": 0.8628, "mu_1": 0.4089, "mu_2": 0.7643, "i_0": 0.279}
-
-
-def read_csv(path):
-    rows = list(csv.DictReader(open(path)))
-    if not rows:
-        return {}
-    return {k: np.array([float(r[k]) if r[k] != "" else np.nan for r in rows]) for k in rows[0]}
 
 
 def text(value):
@@ -33,7 +27,7 @@ def text(value):
 
 
 def main(sweep):
-    prefix = sweep[:-3] if sweep.endswith(".h5") else sweep
+    prefix = run_stem(sweep)
     members = read_csv(prefix + ".members.csv")
     points = read_csv(prefix + ".mu_i_points.csv")
     creep = read_csv(prefix + ".creep_points.csv")

@@ -79,6 +79,7 @@ absl::Status WriteRunFile(const std::string& path, const proto::Study& study,
   metadata.extra["time_step_s"] = absl::StrCat(record.info.time_step);
   metadata.extra["normal_stiffness_n_per_m"] = absl::StrCat(record.info.normal_stiffness);
   metadata.extra["mean_diameter_m"] = absl::StrCat(record.info.mean_diameter);
+  PutStageRecords(study, record, metadata);
   ASSIGN_OR_RETURN(RunWriter writer, RunWriter::Create(path, metadata));
   for (const Snapshot& frame : record.frames) RETURN_IF_ERROR(writer.AppendFrame(frame));
   const TimeSeries& series = record.time_series;

@@ -1,0 +1,27 @@
+"""Reading the drum study's outputs for the figure and check scripts beside it: the CSV tables a
+run or sweep writes next to its .h5 file, and the .h5 file's /results scalars."""
+import csv
+
+import h5py
+import numpy as np
+
+
+def run_stem(run):
+    """The path without its .h5, which the tables share."""
+    return run[:-3] if run.endswith(".h5") else run
+
+
+def read_csv(path):
+    """A table's columns as float arrays; empty cells and "-" (not measured) read as NaN."""
+    with open(path) as table:
+        rows = list(csv.DictReader(table))
+    if not rows:
+        return {}
+    return {key: np.array([float(r[key]) if r[key] not in ("", "-") else np.nan for r in rows])
+            for key in rows[0]}
+
+
+def read_results(run):
+    """The run or sweep file's /results as a dict of floats."""
+    with h5py.File(run, "r") as f:
+        return {key: float(f["results"][key][()]) for key in f["results"]}
