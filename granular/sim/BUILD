@@ -51,10 +51,20 @@ cc_library(
 )
 
 cc_library(
+    name = "proto_vector",
+    hdrs = ["proto_vector.h"],
+    deps = [
+        "//proto:granular_cc_proto",
+        "@system_libs//:eigen",
+    ],
+)
+
+cc_library(
     name = "study_config",
     srcs = ["study_config.cc"],
     hdrs = ["study_config.h"],
     deps = [
+        ":proto_vector",
         "//granular/common:status_macros",
         "//proto:granular_cc_proto",
         "@system_libs//:absl",
@@ -79,6 +89,7 @@ cc_library(
     deps = [
         ":dem_system",
         ":particles",
+        ":proto_vector",
         "//granular/common:constants",
         "//granular/common:rng",
         "//granular/common:status_macros",
@@ -99,6 +110,7 @@ cc_library(
         ":build_shapes",
         ":dem_system",
         ":liggghts_data_file",
+        ":proto_vector",
         ":study_config",
         "//granular/boundary:membrane",
         "//granular/common:constants",
@@ -128,6 +140,7 @@ cc_library(
     deps = [
         ":build_system",
         ":checkpoint",
+        ":proto_vector",
         ":steady_window",
         "//granular/common:status_macros",
         "//granular/io:run_metadata",
@@ -142,7 +155,10 @@ cc_library(
     name = "steady_window",
     srcs = ["steady_window.cc"],
     hdrs = ["steady_window.h"],
-    deps = ["@system_libs//:eigen"],
+    deps = [
+        "//granular/common:constants",
+        "@system_libs//:eigen",
+    ],
 )
 
 cc_test(

@@ -10,11 +10,10 @@
 #include "granular/geometry/level_set_shape.h"
 #include "granular/geometry/shape_library.h"
 #include "granular/geometry/shape_sources.h"
+#include "granular/sim/proto_vector.h"
 
 namespace granular {
 namespace {
-
-Eigen::Vector3d ToEigen(const proto::Vector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
 
 absl::StatusOr<ShapeSource> SourceOf(const proto::Shape& shape) {
   switch (shape.source_case()) {

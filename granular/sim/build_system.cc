@@ -10,6 +10,7 @@
 #include "granular/common/constants.h"
 #include "granular/common/rng.h"
 #include "granular/common/status_macros.h"
+#include "granular/sim/proto_vector.h"
 #include "granular/contact/hooke_contact.h"
 #include "granular/sim/build_shapes.h"
 #include "granular/sim/liggghts_data_file.h"
@@ -17,8 +18,6 @@
 
 namespace granular {
 namespace {
-
-Eigen::Vector3d ToEigen(const proto::Vector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
 
 struct MassModel {
   int dimension;

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "Eigen/Geometry"
+#include "granular/common/constants.h"
 
 namespace granular {
 
@@ -15,7 +16,7 @@ double TiltAboutAxisDeg(const Eigen::Vector3d& point, const Eigen::Vector3d& axi
   offset -= offset.dot(unit_axis) * unit_axis;
   const double sine = down.cross(offset).dot(unit_axis);
   const double cosine = down.dot(offset);
-  return std::atan2(sine, cosine) * 180.0 / M_PI;
+  return std::atan2(sine, cosine) / kDegreesToRadians;
 }
 
 std::optional<WindowChange> TrailingWindowChange(const std::vector<double>& times_s,

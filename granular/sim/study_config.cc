@@ -11,6 +11,7 @@
 #include "google/protobuf/io/tokenizer.h"
 #include "google/protobuf/text_format.h"
 #include "granular/common/status_macros.h"
+#include "granular/sim/proto_vector.h"
 
 namespace granular {
 namespace {
@@ -59,14 +60,12 @@ absl::Status ValidateSteadyStop(const proto::Study& study, int i) {
   RETURN_IF_ERROR(Range(steady.max_kinetic_energy_relative_change() > 0.0,
                         path + ".max_kinetic_energy_relative_change", "> 0",
                         steady.max_kinetic_energy_relative_change()));
-  const proto::Vector3& a = steady.axis();
-  const proto::Vector3& g = study.gravity_m_per_s2();
-  const double axis_norm = std::sqrt(a.x() * a.x() + a.y() * a.y() + a.z() * a.z());
+  const double axis_norm = Norm(steady.axis());
   RETURN_IF_ERROR(Range(axis_norm > 0.0, path + ".axis", "non-zero (|axis| > 0)", axis_norm));
-  const double gravity_norm = std::sqrt(g.x() * g.x() + g.y() * g.y() + g.z() * g.z());
-  const double along = std::abs(a.x() * g.x() + a.y() * g.y() + a.z() * g.z()) / axis_norm;
-  const double normal = std::sqrt(std::max(0.0, gravity_norm * gravity_norm - along * along));
-  return Range(normal > 1e-9 * std::max(gravity_norm, 1.0), "gravity_m_per_s2",
+  const Eigen::Vector3d gravity = ToEigen(study.gravity_m_per_s2());
+  const Eigen::Vector3d unit_axis = ToEigen(steady.axis()) / axis_norm;
+  const double normal = (gravity - gravity.dot(unit_axis) * unit_axis).norm();
+  return Range(normal > 1e-9 * std::max(gravity.norm(), 1.0), "gravity_m_per_s2",
                absl::StrCat("not parallel to ", path, ".axis (component normal to the axis > 0)"),
                normal, "m/s^2");
 }
@@ -75,9 +74,7 @@ absl::Status ValidateSteadyStop(const proto::Study& study, int i) {
 absl::Status ValidateCylinderClip(const proto::CylinderClip& clip, const std::string& path) {
   if (clip.radius_m() == 0.0) return absl::OkStatus();
   RETURN_IF_ERROR(Range(clip.radius_m() > 0.0, path + ".radius_m", "> 0 m", clip.radius_m()));
-  const double axis_norm =
-      std::sqrt(clip.axis().x() * clip.axis().x() + clip.axis().y() * clip.axis().y() +
-                clip.axis().z() * clip.axis().z());
+  const double axis_norm = Norm(clip.axis());
   return Range(axis_norm > 0.0, path + ".axis", "non-zero (|axis| > 0)", axis_norm);
 }
 
@@ -90,8 +87,6 @@ absl::Status ValidatePair(const proto::PairCoefficients& pair, const std::string
                         path + ".restitution", "in (0, 1]", pair.restitution()));
   return absl::OkStatus();
 }
-
-double Norm(const proto::Vector3& v) { return std::sqrt(v.x() * v.x() + v.y() * v.y() + v.z() * v.z()); }
 
 absl::Status ValidateSizes(const proto::SizeDistribution& sizes, const std::string& path) {
   RETURN_IF_ERROR(Range(sizes.mean_diameter_m() > 0.0, path + ".mean_diameter_m", "> 0",

@@ -12,6 +12,7 @@
 #include "google/protobuf/text_format.h"
 #include "granular/common/status_macros.h"
 #include "granular/sim/checkpoint.h"
+#include "granular/sim/proto_vector.h"
 #include "granular/sim/steady_window.h"
 
 namespace granular {
@@ -47,14 +48,12 @@ std::vector<double> Sample(const DemSystem& system) {
           com.y(), com.z(), static_cast<double>(system.ContactCount()), system.MaxSpeed()};
 }
 
-Eigen::Vector3d ToVector(const proto::Vector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
-
 // The steady stop's window over the time series recorded so far (columns as in Sample()).
 std::optional<WindowChange> SteadyChange(const proto::Study& study, const proto::SteadyStop& steady,
                                          const TimeSeries& series) {
-  const Eigen::Vector3d axis_point = ToVector(steady.axis_point_m());
-  const Eigen::Vector3d axis = ToVector(steady.axis());
-  const Eigen::Vector3d gravity = ToVector(study.gravity_m_per_s2());
+  const Eigen::Vector3d axis_point = ToEigen(steady.axis_point_m());
+  const Eigen::Vector3d axis = ToEigen(steady.axis());
+  const Eigen::Vector3d gravity = ToEigen(study.gravity_m_per_s2());
   const double last = series.times.back();
   size_t first = series.times.size() - 1;
   // One sample at or before the window's start tells TrailingWindowChange the series reaches it.

@@ -55,6 +55,7 @@ cc_library(
         "//analysis/repose:dynamic_angle",
         "//analysis/table",
         "//granular/common:constants",
+        "//granular/sim:proto_vector",
         "//granular/sim:study_runner",
         "//proto:granular_cc_proto",
         "@system_libs//:absl",

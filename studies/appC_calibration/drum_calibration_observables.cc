@@ -12,14 +12,13 @@
 #include "analysis/table/table.h"
 #include "granular/common/constants.h"
 #include "granular/common/status_macros.h"
+#include "granular/sim/proto_vector.h"
 
 namespace granular {
 namespace {
 
 constexpr double kCameraDepthInDiameters = 2.0;  // App. C.2: "within 2 d̄ of the front wall"
 constexpr double kBandDepthInDiameters = 40.0;   // v_yw bands from the axis to 40 d̄ deep
-
-Eigen::Vector3d ToEigen(const proto::Vector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
 
 }  // namespace
 
