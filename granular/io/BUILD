@@ -145,6 +145,23 @@ cc_test(
 )
 
 cc_library(
+    name = "directories",
+    srcs = ["directories.cc"],
+    hdrs = ["directories.h"],
+    deps = ["@system_libs//:absl"],
+)
+
+cc_test(
+    name = "directories_test",
+    size = "small",
+    srcs = ["directories_test.cc"],
+    deps = [
+        ":directories",
+        "@system_libs//:gtest_main",
+    ],
+)
+
+cc_library(
     name = "atomic_file",
     srcs = ["atomic_file.cc"],
     hdrs = ["atomic_file.h"],

@@ -128,6 +128,7 @@ cc_library(
     hdrs = ["checkpoint.h"],
     deps = [
         ":dem_system",
+        "//granular/io:atomic_file",
         "//granular/io:snapshot",
         "@system_libs//:absl",
     ],

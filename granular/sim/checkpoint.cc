@@ -5,6 +5,7 @@
 #include <iterator>
 
 #include "absl/strings/str_cat.h"
+#include "granular/io/atomic_file.h"
 
 namespace granular {
 namespace {
@@ -151,25 +152,15 @@ bool GetSnapshot(ByteReader& in, Snapshot& s) {
 
 absl::Status WriteCheckpointFile(const std::string& path, const std::string& config_fingerprint,
                                  const std::vector<char>& payload) {
-  const std::string temporary = path + ".tmp";
-  {
-    std::ofstream file(temporary, std::ios::binary | std::ios::trunc);
-    if (!file) return absl::UnavailableError(absl::StrCat("cannot write checkpoint '", temporary, "'"));
-    ByteWriter header;
-    header.PutString(config_fingerprint);
-    file.write(kMagic, sizeof(kMagic));
-    file.write(header.bytes().data(), header.bytes().size());
-    file.write(payload.data(), payload.size());
-    if (!file.flush()) {
-      std::remove(temporary.c_str());
-      return absl::UnavailableError(absl::StrCat("writing checkpoint '", temporary, "' failed"));
-    }
-  }
-  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
-    std::remove(temporary.c_str());
-    return absl::UnavailableError(absl::StrCat("cannot rename checkpoint to '", path, "'"));
-  }
-  return absl::OkStatus();
+  ByteWriter header;
+  header.PutString(config_fingerprint);
+  std::string bytes(kMagic, sizeof(kMagic));
+  bytes.reserve(sizeof(kMagic) + header.bytes().size() + payload.size());
+  bytes.append(header.bytes().data(), header.bytes().size());
+  bytes.append(payload.data(), payload.size());
+  const absl::Status written = WriteFileAtomically(path, bytes);
+  if (written.ok()) return written;
+  return absl::Status(written.code(), absl::StrCat("checkpoint: ", written.message()));
 }
 
 absl::StatusOr<std::vector<char>> ReadCheckpointFile(const std::string& path,

@@ -31,6 +31,7 @@ cc_binary(
         ":mesh_dependency",
         "//granular/common:status_macros",
         "//granular/io:atomic_file",
+        "//granular/io:directories",
         "//studies/common:golden",
         "//proto:granular_cc_proto",
         "@system_libs//:absl",

@@ -2,8 +2,6 @@
 // single DEM run, so this main does not use StudyMain, but takes the same flags: --config,
 // --output_dir (CSV tables), --golden / --write_golden + --tolerances, --quiet, --threads
 // (accepted for uniformity; every run here is single-threaded).
-#include <sys/stat.h>
-
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -16,6 +14,7 @@
 #include "google/protobuf/text_format.h"
 #include "granular/common/status_macros.h"
 #include "granular/io/atomic_file.h"
+#include "granular/io/directories.h"
 #include "studies/appA_mesh_dependency/mesh_dependency.h"
 #include "studies/common/golden.h"
 
@@ -44,7 +43,7 @@ absl::Status Run() {
   ASSIGN_OR_RETURN(MeshDependencyResults results,
                    RunMeshDependencyStudy(study, absl::GetFlag(FLAGS_quiet)));
   const std::string dir = absl::GetFlag(FLAGS_output_dir);
-  ::mkdir(dir.c_str(), 0755);
+  RETURN_IF_ERROR(MakeDirectories(dir));
   for (const auto& [key, contents] : results.text_files) {
     const std::string path = absl::StrCat(dir, "/", study.name(), ".", key);
     RETURN_IF_ERROR(WriteFileAtomically(path, contents));

@@ -38,6 +38,7 @@ cc_library(
         ":version",
         "//granular/common:status_macros",
         "//granular/io:atomic_file",
+        "//granular/io:directories",
         "//granular/io:hdf5_writer",
         "//granular/io:xdmf_sidecar",
         "//granular/sim:study_config",

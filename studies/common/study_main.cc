@@ -1,7 +1,5 @@
 #include "studies/common/study_main.h"
 
-#include <sys/stat.h>
-
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -14,6 +12,7 @@
 #include "absl/strings/str_cat.h"
 #include "granular/common/status_macros.h"
 #include "granular/io/atomic_file.h"
+#include "granular/io/directories.h"
 #include "granular/io/hdf5_writer.h"
 #include "granular/io/xdmf_sidecar.h"
 #include "granular/sim/study_config.h"
@@ -45,21 +44,6 @@ std::string ReadFile(const std::string& path) {
   std::stringstream buffer;
   buffer << file.rdbuf();
   return buffer.str();
-}
-
-absl::Status MakeDirectories(const std::string& path) {
-  std::string partial;
-  std::stringstream parts(path);
-  std::string part;
-  if (!path.empty() && path[0] == '/') partial = "/";
-  while (std::getline(parts, part, '/')) {
-    if (part.empty()) continue;
-    partial += part + "/";
-    if (mkdir(partial.c_str(), 0755) != 0 && errno != EEXIST) {
-      return absl::UnavailableError(absl::StrCat("cannot create directory '", partial, "'"));
-    }
-  }
-  return absl::OkStatus();
 }
 
 std::string DirectoryOf(const std::string& path) {

@@ -125,6 +125,8 @@ cc_library(
     deps = [
         ":effects",
         ":extractors",
+        "//granular/io:atomic_file",
+        "//granular/io:directories",
         "//granular/sim:study_config",
         "//granular/sim:study_runner",
         "//proto:granular_cc_proto",
@@ -188,6 +190,7 @@ cc_binary(
         ":effect_library",
         ":report",
         "//granular/common:rng",
+        "//granular/io:directories",
         "@system_libs//:absl",
         "@system_libs//:protobuf",
     ],

@@ -9,8 +9,6 @@
 // effect: a null case), run at seeds the diagnosis never uses, averaged, plus Gaussian noise;
 // the declared uncertainty is sqrt(σ_noise² + s²/runs), s the baseline seed-to-seed sd. Only the
 // scorer opens the answer key: Diagnose() sees the measurement set and the model.
-#include <sys/stat.h>
-
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -26,6 +24,7 @@
 #include "absl/strings/str_split.h"
 #include "google/protobuf/text_format.h"
 #include "granular/common/rng.h"
+#include "granular/io/directories.h"
 #include "studies/sim2real/diagnosis.h"
 #include "studies/sim2real/report.h"
 
@@ -75,8 +74,6 @@ constexpr Recipe kRecipes[] = {
     {"drum_b", "studies/sim2real/models/drum.pbtxt", "rolling_resistance", 32},
     {"drum_c", "studies/sim2real/models/drum.pbtxt", "", 33},
 };
-
-void MakeDirectory(const std::string& path) { mkdir(path.c_str(), 0755); }
 
 std::string Workspace() {
   const char* w = std::getenv("BUILD_WORKSPACE_DIRECTORY");
@@ -228,7 +225,7 @@ absl::Status Generate(const SimulatorOptions& sim_options) {
         "--generate --cases would drop the other cases from the checked-in suite; give --blind_dir");
   }
   const std::string out_dir = BlindDirForWriting();
-  MakeDirectory(out_dir);
+  if (auto s = MakeDirectories(out_dir); !s.ok()) return s;
   for (const Recipe& recipe : kRecipes) {
     if (!wanted.empty() && wanted.count(recipe.name) == 0) continue;
     auto model = LoadModel(recipe.model);

@@ -1,7 +1,5 @@
 #include "studies/sim2real/simulator.h"
 
-#include <sys/stat.h>
-
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -10,6 +8,8 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "google/protobuf/text_format.h"
+#include "granular/io/atomic_file.h"
+#include "granular/io/directories.h"
 #include "granular/sim/study_config.h"
 #include "granular/sim/study_runner.h"
 
@@ -90,10 +90,8 @@ bool ReadCache(const std::string& path, RunRecord* record) {
 }
 
 absl::Status WriteCache(const std::string& path, const RunRecord& record) {
-  const std::string tmp = path + ".tmp";
+  std::ostringstream out;
   {
-    std::ofstream out(tmp);
-    if (!out) return absl::UnavailableError(absl::StrCat("cannot write '", tmp, "'"));
     out << kCacheMagicV2 << "\n";
     out << absl::StrFormat("mean_diameter %.17g\ntime_step %.17g\nsteps %d\nparticle_steps %d\n"
                            "wall_seconds %.6g\nframes %d\n",
@@ -110,21 +108,7 @@ absl::Status WriteCache(const std::string& path, const RunRecord& record) {
       }
     }
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0)
-    return absl::UnavailableError(absl::StrCat("cannot rename '", tmp, "'"));
-  return absl::OkStatus();
-}
-
-void MakeDirectories(const std::string& path) {
-  std::string partial;
-  std::stringstream parts(path);
-  std::string part;
-  if (!path.empty() && path[0] == '/') partial = "/";
-  while (std::getline(parts, part, '/')) {
-    if (part.empty()) continue;
-    partial += part + "/";
-    mkdir(partial.c_str(), 0755);
-  }
+  return WriteFileAtomically(path, out.str());
 }
 
 }  // namespace
@@ -247,7 +231,7 @@ absl::StatusOr<std::vector<double>> Simulator::Run(const std::string& condition,
                    static_cast<double>(record.particle_steps), record.wall_seconds);
     }
     if (!cache_path.empty()) {
-      MakeDirectories(options_.cache_dir);
+      if (auto s = MakeDirectories(options_.cache_dir); !s.ok()) return s;
       if (auto s = WriteCache(cache_path, record); !s.ok()) return s;
       // Reload so that a fresh and a cached run are extracted from identical data.
       if (!ReadCache(cache_path, &record)) return absl::DataLossError("cache re-read failed");
