@@ -187,6 +187,22 @@ TEST(ConfigValidationTest, UnknownShape) {
   ExpectRejected(study, "particles[0].shape", "pebble");
 }
 
+TEST(ConfigValidationTest, TwoSidedPlateNeedsSpheres) {
+  proto::Study study = WithShapes();
+  proto::Wall* gate = study.add_walls();
+  gate->set_name("gate");
+  gate->set_material(study.walls(0).material());
+  proto::PlateWall* plate = gate->mutable_plate();
+  plate->mutable_normal()->set_x(1.0);
+  plate->mutable_edge_direction()->set_y(1.0);
+  plate->set_half_length_m(1e-3);
+  plate->set_half_width_m(1e-3);
+  plate->set_two_sided(true);
+  ExpectRejected(study, "plate.two_sided", "particles[0].shape = 'grain'");
+  plate->set_two_sided(false);
+  EXPECT_TRUE(ValidateStudy(study).ok()) << ValidateStudy(study);
+}
+
 TEST(ConfigValidationTest, ShapeGridSpacing) {
   proto::Study study = WithShapes();
   study.mutable_shapes(0)->set_grid_spacing_m(-1e-4);

@@ -15,7 +15,8 @@ Wall Wall::Plane(const Eigen::Vector3d& point, const Eigen::Vector3d& normal) {
 }
 
 Wall Wall::Plate(const Eigen::Vector3d& center, const Eigen::Vector3d& normal,
-                 const Eigen::Vector3d& edge_direction, double half_length, double half_width) {
+                 const Eigen::Vector3d& edge_direction, double half_length, double half_width,
+                 bool two_sided) {
   Wall wall = Plane(center, normal);
   wall.shape_ = WallShape::kPlate;
   const Eigen::Vector3d edge =
@@ -23,6 +24,7 @@ Wall Wall::Plate(const Eigen::Vector3d& center, const Eigen::Vector3d& normal,
   wall.edge0_ = wall.edge_ = edge;
   wall.half_length_ = half_length;
   wall.half_width_ = half_width;
+  wall.two_sided_ = two_sided;
   return wall;
 }
 
@@ -71,8 +73,9 @@ WallProximity Wall::Proximity(const Eigen::Vector3d& x) const {
       const double distance = to_centre.norm();
       // Over the face the contact is with the face; past an edge, with the edge line.
       if (distance <= std::abs(height) * (1.0 + 1e-12) || distance == 0.0) {
-        result.distance = height;
-        result.normal = normal_;
+        const bool behind = two_sided_ && height < 0.0;
+        result.distance = behind ? -height : height;
+        result.normal = behind ? Eigen::Vector3d(-normal_) : normal_;
       } else {
         result.distance = distance;
         result.normal = to_centre / distance;

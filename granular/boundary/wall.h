@@ -53,8 +53,10 @@ struct WallProximity {
 class Wall {
  public:
   static Wall Plane(const Eigen::Vector3d& point, const Eigen::Vector3d& normal);
+  // two_sided: particles behind the face see it as a face too (proto::PlateWall.two_sided).
   static Wall Plate(const Eigen::Vector3d& center, const Eigen::Vector3d& normal,
-                    const Eigen::Vector3d& edge_direction, double half_length, double half_width);
+                    const Eigen::Vector3d& edge_direction, double half_length, double half_width,
+                    bool two_sided = false);
   static Wall CylinderInside(const Eigen::Vector3d& axis_point, const Eigen::Vector3d& axis,
                              double radius);
 
@@ -92,6 +94,7 @@ class Wall {
   Eigen::Vector3d point0_, normal0_, edge0_;
   Eigen::Vector3d point_, normal_, edge_;
   double half_length_ = 0.0, half_width_ = 0.0, radius_ = 0.0;
+  bool two_sided_ = false;
   PrescribedRotationMotion rotation_;
   bool has_rotation_ = false;
   PrescribedTranslationMotion translation_;

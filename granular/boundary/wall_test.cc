@@ -28,6 +28,25 @@ TEST(WallTest, PlateFaceAndEdge) {
   EXPECT_NEAR(past_edge.normal.z(), 0.8, 1e-12);
 }
 
+TEST(WallTest, TwoSidedPlatePushesFromBothFaces) {
+  const Wall one_sided = Wall::Plate(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(),
+                                     Eigen::Vector3d::UnitX(), 1e-3, 2e-3);
+  const Wall sheet = Wall::Plate(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(),
+                                 Eigen::Vector3d::UnitX(), 1e-3, 2e-3, /*two_sided=*/true);
+  const Eigen::Vector3d behind(0.5e-3, 1e-3, -0.3e-3);
+  // One-sided, a point 0.3 mm behind the face reads as 0.3 mm inside it.
+  EXPECT_NEAR(one_sided.Proximity(behind).distance, -0.3e-3, kTolerance);
+  const WallProximity from_behind = sheet.Proximity(behind);
+  EXPECT_NEAR(from_behind.distance, 0.3e-3, kTolerance);
+  EXPECT_NEAR((from_behind.normal + Eigen::Vector3d::UnitZ()).norm(), 0.0, kTolerance);
+  EXPECT_NEAR((from_behind.wall_point - Eigen::Vector3d(0.5e-3, 1e-3, 0)).norm(), 0.0, kTolerance);
+  // In front and past an edge nothing changes.
+  const Eigen::Vector3d in_front(0.5e-3, 1e-3, 0.3e-3), past_edge(1.3e-3, 0, -0.4e-3);
+  EXPECT_EQ(sheet.Proximity(in_front).distance, one_sided.Proximity(in_front).distance);
+  EXPECT_NEAR(sheet.Proximity(past_edge).distance, 0.5e-3, kTolerance);
+  EXPECT_NEAR(sheet.Proximity(past_edge).normal.z(), -0.8, 1e-12);
+}
+
 TEST(WallTest, CylinderInsideAndRotationVelocity) {
   Wall drum = Wall::CylinderInside(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitY(), 0.1);
   const WallProximity p = drum.Proximity(Eigen::Vector3d(0.06, 0.01, -0.08));

@@ -519,7 +519,8 @@ absl::StatusOr<BuiltSystem> BuildSystem(const proto::Study& study, const std::st
     } else if (spec.has_plate()) {
       entry.geometry = Wall::Plate(ToEigen(spec.plate().center_m()), ToEigen(spec.plate().normal()),
                                    ToEigen(spec.plate().edge_direction()),
-                                   spec.plate().half_length_m(), spec.plate().half_width_m());
+                                   spec.plate().half_length_m(), spec.plate().half_width_m(),
+                                   spec.plate().two_sided());
     } else {
       entry.geometry = Wall::CylinderInside(ToEigen(spec.cylinder().axis_point_m()),
                                             ToEigen(spec.cylinder().axis()),

@@ -465,6 +465,13 @@ absl::Status ValidateStudy(const proto::Study& study) {
                               "> 0", wall.plate().half_length_m(), "m"));
         RETURN_IF_ERROR(Range(wall.plate().half_width_m() > 0.0, path + ".plate.half_width_m",
                               "> 0", wall.plate().half_width_m(), "m"));
+        for (int j = 0; wall.plate().two_sided() && j < study.particles_size(); ++j) {
+          if (study.particles(j).shape().empty()) continue;
+          return absl::InvalidArgumentError(absl::StrCat(
+              path, ".plate.two_sided needs spheres or disks, got particles[", j, "].shape = '",
+              study.particles(j).shape(),
+              "' (a level-set body cannot penetrate a sheet of no thickness)"));
+        }
         break;
       case proto::Wall::kCylinder:
         RETURN_IF_ERROR(Range(wall.cylinder().radius_m() > 0.0, path + ".cylinder.radius_m", "> 0",
