@@ -14,6 +14,22 @@ cc_test(
 )
 
 cc_test(
+    name = "study_configs_test",
+    size = "small",
+    srcs = ["study_configs_test.cc"],
+    data = glob(["configs/*.pbtxt"]) + [
+        "//studies/appC_calibration:study_configs",
+        "//studies/ch3_rotating_drum:study_configs",
+        "//studies/sim2real:study_configs",
+    ],
+    deps = [
+        "//granular/sim:study_config",
+        "@system_libs//:absl",
+        "@system_libs//:gtest_main",
+    ],
+)
+
+cc_test(
     name = "checkpoint_restart_test",
     size = "medium",
     srcs = ["checkpoint_restart_test.cc"],

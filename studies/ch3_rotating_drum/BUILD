@@ -4,6 +4,12 @@ package(default_visibility = ["//visibility:public"])
 
 exports_files(glob(["configs/*.pbtxt", "golden/*.pbtxt"]))
 
+# Every Study config here, for //tests:study_configs_test.
+filegroup(
+    name = "study_configs",
+    srcs = glob(["configs/*.pbtxt"]),
+)
+
 cc_library(
     name = "drum_observables",
     srcs = ["drum_observables.cc"],
