@@ -8,13 +8,20 @@
 namespace granular {
 
 absl::Status WriteFileAtomically(const std::string& path, absl::string_view text) {
+  return WriteFileAtomically(path, {text});
+}
+
+absl::Status WriteFileAtomically(const std::string& path,
+                                 std::initializer_list<absl::string_view> pieces) {
   const std::string temporary = path + ".tmp";
   {
     std::ofstream file(temporary, std::ios::binary | std::ios::trunc);
     if (!file) {
       return absl::NotFoundError(absl::StrCat("cannot open '", temporary, "' for writing"));
     }
-    file.write(text.data(), static_cast<std::streamsize>(text.size()));
+    for (absl::string_view piece : pieces) {
+      file.write(piece.data(), static_cast<std::streamsize>(piece.size()));
+    }
     file.close();
     if (!file) {
       std::remove(temporary.c_str());

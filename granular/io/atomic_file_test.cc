@@ -24,6 +24,13 @@ TEST(AtomicFileTest, WritesTheTextAndLeavesNoTemporary) {
   EXPECT_FALSE(std::ifstream(path + ".tmp").good());
 }
 
+TEST(AtomicFileTest, PiecesAreWrittenInOrder) {
+  const std::string path = std::string(std::getenv("TEST_TMPDIR")) + "/pieces.bin";
+  ASSERT_TRUE(WriteFileAtomically(path, {"head", std::string("\0", 1), "", "tail"}).ok());
+  EXPECT_EQ(Read(path), std::string("head\0tail", 9));
+  EXPECT_FALSE(std::ifstream(path + ".tmp").good());
+}
+
 TEST(AtomicFileTest, MissingDirectoryIsNotFoundAndWritesNothing) {
   const std::string path = std::string(std::getenv("TEST_TMPDIR")) + "/no/such/dir/t.csv";
   const absl::Status status = WriteFileAtomically(path, "x\n");

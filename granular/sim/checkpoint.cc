@@ -154,11 +154,10 @@ absl::Status WriteCheckpointFile(const std::string& path, const std::string& con
                                  const std::vector<char>& payload) {
   ByteWriter header;
   header.PutString(config_fingerprint);
-  std::string bytes(kMagic, sizeof(kMagic));
-  bytes.reserve(sizeof(kMagic) + header.bytes().size() + payload.size());
-  bytes.append(header.bytes().data(), header.bytes().size());
-  bytes.append(payload.data(), payload.size());
-  const absl::Status written = WriteFileAtomically(path, bytes);
+  const absl::Status written = WriteFileAtomically(
+      path, {absl::string_view(kMagic, sizeof(kMagic)),
+             absl::string_view(header.bytes().data(), header.bytes().size()),
+             absl::string_view(payload.data(), payload.size())});
   if (written.ok()) return written;
   return absl::Status(written.code(), absl::StrCat("checkpoint: ", written.message()));
 }
