@@ -1,6 +1,5 @@
 #include "granular/sim/checkpoint.h"
 
-#include <cstdio>
 #include <fstream>
 #include <iterator>
 

@@ -91,21 +91,19 @@ bool ReadCache(const std::string& path, RunRecord* record) {
 
 absl::Status WriteCache(const std::string& path, const RunRecord& record) {
   std::ostringstream out;
-  {
-    out << kCacheMagicV2 << "\n";
-    out << absl::StrFormat("mean_diameter %.17g\ntime_step %.17g\nsteps %d\nparticle_steps %d\n"
-                           "wall_seconds %.6g\nframes %d\n",
-                           record.info.mean_diameter, record.info.time_step, record.steps,
-                           record.particle_steps, record.wall_seconds, record.frames.size());
-    for (const Snapshot& s : record.frames) {
-      const ParticleFrame& p = s.particles;
-      out << absl::StrFormat("time %.17g particles %d\n", s.time, p.size());
-      for (size_t i = 0; i < p.size(); ++i) {
-        const Eigen::Vector3d& x = p.positions[i];
-        const Eigen::Vector3d v = p.velocities.empty() ? Eigen::Vector3d::Zero() : p.velocities[i];
-        out << absl::StrFormat("%.10e %.10e %.10e %.10e %d %.7e %.7e %.7e\n", x.x(), x.y(), x.z(),
-                               p.radii[i], p.is_fixed[i] ? 1 : 0, v.x(), v.y(), v.z());
-      }
+  out << kCacheMagicV2 << "\n";
+  out << absl::StrFormat("mean_diameter %.17g\ntime_step %.17g\nsteps %d\nparticle_steps %d\n"
+                         "wall_seconds %.6g\nframes %d\n",
+                         record.info.mean_diameter, record.info.time_step, record.steps,
+                         record.particle_steps, record.wall_seconds, record.frames.size());
+  for (const Snapshot& s : record.frames) {
+    const ParticleFrame& p = s.particles;
+    out << absl::StrFormat("time %.17g particles %d\n", s.time, p.size());
+    for (size_t i = 0; i < p.size(); ++i) {
+      const Eigen::Vector3d& x = p.positions[i];
+      const Eigen::Vector3d v = p.velocities.empty() ? Eigen::Vector3d::Zero() : p.velocities[i];
+      out << absl::StrFormat("%.10e %.10e %.10e %.10e %d %.7e %.7e %.7e\n", x.x(), x.y(), x.z(),
+                             p.radii[i], p.is_fixed[i] ? 1 : 0, v.x(), v.y(), v.z());
     }
   }
   return WriteFileAtomically(path, out.str());
