@@ -222,6 +222,8 @@ void DemSystem::Restore(const SystemState& state) {
   // Forces were saved with the particles: the rebuild must not re-evaluate contacts (that would
   // advance the springs a second time).
   Rebuild(&histories, &records, /*remove_leavers=*/false);
+  // Saved between a wall's removal and the step that drops its beads: that step still drops them.
+  glued_on_removed_wall_ = AnyGluedOnRemovedWall();
 }
 
 DemSystem::RecordMap DemSystem::CollectLevelSetRecords() const {
@@ -276,6 +278,25 @@ bool DemSystem::IsLeaver(int32_t i) const {
   return particles_.is_free(i) && !member && OutsideAxis(i) >= 0;
 }
 
+bool DemSystem::IsGluedOnRemovedWall(int32_t i) const {
+  // A membrane's fixed members stay: dropping one would tear the membrane's bonds.
+  const bool member = static_cast<size_t>(i) < is_membrane_member_.size() && is_membrane_member_[i];
+  const int32_t group = particles_.motion_group[i];
+  return group >= 0 && !member && !walls_[group].active;
+}
+
+bool DemSystem::AnyGluedOnRemovedWall() const {
+  for (int32_t i = 0; i < particles_.size(); ++i) {
+    if (IsGluedOnRemovedWall(i)) return true;
+  }
+  return false;
+}
+
+void DemSystem::RemoveWall(int w) {
+  walls_[w].active = false;
+  glued_on_removed_wall_ = AnyGluedOnRemovedWall();
+}
+
 void DemSystem::Rebuild(const HistoryMap* saved_histories, const RecordMap* saved_records,
                         bool remove_leavers) {
   HistoryMap histories = saved_histories != nullptr ? *saved_histories : CollectPairHistories();
@@ -294,6 +315,14 @@ void DemSystem::Rebuild(const HistoryMap* saved_histories, const RecordMap* save
     order.erase(std::remove_if(order.begin(), order.end(), [&](int32_t i) { return IsLeaver(i); }),
                 order.end());
     removed_particle_count_ += static_cast<int64_t>(before - order.size());
+  }
+  if (remove_leavers && glued_on_removed_wall_) {
+    const size_t before = order.size();
+    order.erase(std::remove_if(order.begin(), order.end(),
+                               [&](int32_t i) { return IsGluedOnRemovedWall(i); }),
+                order.end());
+    removed_glued_count_ += static_cast<int64_t>(before - order.size());
+    glued_on_removed_wall_ = false;
   }
   // wall slots are permuted (and, for dropped particles, discarded) with the particles below.
   particles_.Permute(order);
@@ -428,6 +457,7 @@ void DemSystem::UpdateWalls() {
     wall.geometry.UpdatePose(time_);
     if (wall.active && wall.remove_at_time > 0.0 && time_ >= wall.remove_at_time) {
       wall.active = false;
+      glued_on_removed_wall_ = AnyGluedOnRemovedWall();
     }
   }
 }
@@ -835,7 +865,9 @@ absl::Status DemSystem::Step(bool force_rebuild) {
   if (settings_.remove_particles_leaving_domain) {
     for (int32_t i = 0; i < particles_.size() && !leaver; ++i) leaver = IsLeaver(i);
   }
-  if (force_rebuild || moved_far || wall_moved_far || leaver) Rebuild(nullptr, nullptr);
+  if (force_rebuild || moved_far || wall_moved_far || leaver || glued_on_removed_wall_) {
+    Rebuild(nullptr, nullptr);
+  }
   ComputeForces(settings_.scheme == IntegratorScheme::kVelocityVerlet ? 0.5 * dt : 0.0);
   return CheckGuards();
 }

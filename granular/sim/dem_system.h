@@ -161,8 +161,9 @@ class DemSystem {
 
   Snapshot MakeSnapshot(bool with_contacts) const;
 
-  // Takes wall `w` out of the simulation from now on (the column-collapse tube is lifted).
-  void RemoveWall(int w) { walls_[w].active = false; }
+  // Takes wall `w` out of the simulation from now on (the column-collapse tube is lifted). The
+  // beads glued on it go with it: the next step's neighbour rebuild drops them.
+  void RemoveWall(int w);
 
   double time() const { return time_; }
   int64_t step_count() const { return step_; }
@@ -184,6 +185,8 @@ class DemSystem {
   // Free particles dropped for leaving the domain (SystemSettings::remove_particles_leaving_domain)
   // since construction or the last Restore.
   int64_t removed_particle_count() const { return removed_particle_count_; }
+  // Fixed beads dropped with the wall they were glued on (RemoveWall, Wall.remove_at_time_s).
+  int64_t removed_glued_count() const { return removed_glued_count_; }
 
   // Observables for time series.
   int32_t free_particle_count() const;
@@ -203,14 +206,18 @@ class DemSystem {
   using HistoryMap = absl::flat_hash_map<std::pair<int64_t, int64_t>, ContactHistory>;
   using RecordMap =
       absl::flat_hash_map<std::pair<int64_t, int64_t>, std::vector<LevelSetContactRecord>>;
-  // With `remove_leavers` (and the setting on) free particles beyond the domain margin are
-  // dropped; Restore passes false so a restart rebuilds exactly like the original run.
+  // With `remove_leavers` free particles beyond the domain margin (the setting on) and beads
+  // glued on a removed wall are dropped; Restore passes false so a restart rebuilds exactly like
+  // the original run.
   void Rebuild(const HistoryMap* saved_histories, const RecordMap* saved_records,
                bool remove_leavers = true);
   // First non-periodic axis along which particle i lies beyond the domain margin, or -1.
   int OutsideAxis(int32_t i) const;
   // True if free particle i, not a membrane member, lies beyond the domain margin.
   bool IsLeaver(int32_t i) const;
+  // True if fixed particle i, not a membrane member, follows a wall that has been removed.
+  bool IsGluedOnRemovedWall(int32_t i) const;
+  bool AnyGluedOnRemovedWall() const;
   // Evaluates all forces; with `closing_half_kick` > 0 also applies velocity Verlet's closing
   // half kick in the same pass and records the first particle breaking a guard.
   void ComputeForces(double closing_half_kick);
@@ -303,6 +310,9 @@ class DemSystem {
   int64_t step_ = 0;
   int64_t rebuild_count_ = 0;
   int64_t removed_particle_count_ = 0;
+  int64_t removed_glued_count_ = 0;
+  // A removed wall still has glued beads: the next Step rebuilds and drops them.
+  bool glued_on_removed_wall_ = false;
   // Largest overlap / min radius seen in the last force evaluation, and where.
   double worst_overlap_ratio_ = 0.0;
   int64_t worst_overlap_pair_ = -1;

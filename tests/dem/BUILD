@@ -42,6 +42,7 @@ cc_test(
     "rolling_resistance_test",
     "centered_damped_test",
     "energy_test",
+    "removed_wall_test",
 ]]
 
 cc_library(
