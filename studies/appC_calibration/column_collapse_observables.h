@@ -17,7 +17,9 @@ namespace granular {
 // flank's bins whose silhouette lies between 20% and 80% of the pile height (this excludes the
 // rounded crest and the one-grain-thick toe); a flank runs from the crest outwards and ends at
 // its toe, the first bin below 20%, so beads strewn beyond it do not count. theta_r is the
-// mean of the four flank angles.
+// mean of the four flank angles. The same flanks are also fitted on their lower (20-50%) and
+// upper (50-90%) halves (angle_of_repose_{lower,upper}_half_deg, when every half has >= 3 bins),
+// since the thesis does not say which part of the photographed slope it read.
 // Heights are measured from the pile's base as a photograph of it shows: the mean top (z + r)
 // of the fixed (glued) beads under it, or `plate_z` [m] when there are none. Measured from the
 // bare plate instead, the first free layer resting on the glued beads (~2 d above the plate)

@@ -18,22 +18,22 @@ void AddBead(ParticleFrame* frame, const Eigen::Vector3d& position, bool fixed) 
   frame->is_fixed.push_back(fixed ? 1 : 0);
 }
 
-// A glued square layer (bead tops at 1 d above the plate z = 0) carrying a cone of free beads,
-// stacked in columns on a d x d grid, whose surface falls at `slope_deg` from `height` above
-// the glued layer, plus a one-bead-high tail out to `tail_radius`, as a collapse leaves it.
-Snapshot ConePile(double slope_deg, double height, double tail_radius) {
+// A glued square layer (bead tops at 1 d above the plate z = 0) carrying a pile of free beads,
+// stacked in columns on a d x d grid, whose surface lies `surface(rho)` above the glued layer at
+// distance rho from the axis, plus a one-bead-high tail out to `tail_radius`, as a collapse
+// leaves it.
+template <typename Surface>
+Snapshot RoundPile(const Surface& surface, double tail_radius) {
   Snapshot snapshot;
   ParticleFrame& frame = snapshot.particles;
   const double base = kDiameter;  // top of the glued layer
-  const double tan_slope = std::tan(slope_deg * kPi / 180.0);
   const int half = static_cast<int>(std::ceil(tail_radius / kDiameter)) + 2;
   for (int ix = -half; ix <= half; ++ix) {
     for (int iy = -half; iy <= half; ++iy) {
       const double x = ix * kDiameter, y = iy * kDiameter;
       AddBead(&frame, {x, y, 0.5 * kDiameter}, true);
       const double rho = std::hypot(x, y);
-      const double surface = height - rho * tan_slope;  // above the glued layer
-      int beads = static_cast<int>(std::floor(surface / kDiameter));
+      int beads = static_cast<int>(std::floor(surface(rho) / kDiameter));
       if (beads < 1 && rho <= tail_radius) beads = 1;
       for (int k = 0; k < beads; ++k) {
         AddBead(&frame, {x, y, base + (k + 0.5) * kDiameter}, false);
@@ -41,6 +41,12 @@ Snapshot ConePile(double slope_deg, double height, double tail_radius) {
     }
   }
   return snapshot;
+}
+
+// A cone falling at `slope_deg` from `height` above the glued layer.
+Snapshot ConePile(double slope_deg, double height, double tail_radius) {
+  const double tan_slope = std::tan(slope_deg * kPi / 180.0);
+  return RoundPile([&](double rho) { return height - rho * tan_slope; }, tail_radius);
 }
 
 TEST(ColumnCollapseObservables, RecoversTheSlopeOfAConeOnAGluedLayer) {
@@ -81,6 +87,35 @@ TEST(ColumnCollapseObservables, BeadsStrewnBeyondTheToeDoNotCount) {
   ASSERT_TRUE(observables.ok()) << observables.status();
   EXPECT_NEAR(observables->at("flank_angle_x_low_deg"), 15.0, 1.0);
   EXPECT_NEAR(observables->at("angle_of_repose_deg"), 15.0, 1.0);
+}
+
+TEST(ColumnCollapseObservables, HalvesOfAConeReadItsSlope) {
+  const double height = 20 * kDiameter;
+  const Snapshot pile = ConePile(15.0, height, height / std::tan(15.0 * kPi / 180.0));
+  const auto observables = ColumnCollapseObservables(pile, 0.0, kDiameter);
+  ASSERT_TRUE(observables.ok()) << observables.status();
+  // The staircase's 1 degree, as for the whole window.
+  EXPECT_NEAR(observables->at("angle_of_repose_lower_half_deg"), 15.0, 1.0);
+  EXPECT_NEAR(observables->at("angle_of_repose_upper_half_deg"), 15.0, 1.0);
+}
+
+TEST(ColumnCollapseObservables, HalvesOfAConcavePileReadItsTwoSlopes) {
+  // 20 degrees from the crest down to half the height, 10 degrees below: the whole-window fit
+  // lies between, the halves find each slope.
+  const double height = 20 * kDiameter;
+  const double kink = 0.5 * height / std::tan(20.0 * kPi / 180.0);
+  const double tan_upper = std::tan(20.0 * kPi / 180.0), tan_lower = std::tan(10.0 * kPi / 180.0);
+  const Snapshot pile = RoundPile(
+      [&](double rho) {
+        return rho < kink ? height - rho * tan_upper : 0.5 * height - (rho - kink) * tan_lower;
+      },
+      kink + 0.5 * height / tan_lower);
+  const auto observables = ColumnCollapseObservables(pile, 0.0, kDiameter);
+  ASSERT_TRUE(observables.ok()) << observables.status();
+  EXPECT_NEAR(observables->at("angle_of_repose_upper_half_deg"), 20.0, 1.0);
+  EXPECT_NEAR(observables->at("angle_of_repose_lower_half_deg"), 10.0, 1.0);
+  EXPECT_GT(observables->at("angle_of_repose_deg"), 11.0);
+  EXPECT_LT(observables->at("angle_of_repose_deg"), 19.0);
 }
 
 TEST(ColumnCollapseObservables, WithoutGluedBeadsTheBaseIsThePlate) {
