@@ -66,6 +66,33 @@ def read_results(log_path):
     return values
 
 
+def mean_of(runs, key):
+    """Mean of `key` over the runs that report it (NaN if any run lacks it, or none ran)."""
+    if not runs or any(key not in r for r in runs):
+        return float("nan")
+    return sum(r[key] for r in runs) / len(runs)
+
+
+def summarize(values, results):
+    """One row per swept value from (value, seed, results) triples: runs, mean and sample sd of
+    theta_r, mean pile height, failed runs, and the mean theta_r of the flanks' halves."""
+    rows = []
+    for value in values:
+        good = [r for v, s, r in results if v == value and "error" not in r]
+        angles = [r["angle_of_repose_deg"] for r in good]
+        mean = mean_of(good, "angle_of_repose_deg")
+        sd = (math.sqrt(sum((a - mean) ** 2 for a in angles) / (len(angles) - 1))
+              if len(angles) > 1 else float("nan"))
+        rows.append({
+            "value": value, "runs": len(angles), "mean": mean, "sd": sd,
+            "height": mean_of(good, "pile_height_m"),
+            "failed": sum(1 for v, s, r in results if v == value and "error" in r),
+            "lower_half": mean_of(good, "angle_of_repose_lower_half_deg"),
+            "upper_half": mean_of(good, "angle_of_repose_upper_half_deg"),
+        })
+    return rows
+
+
 def run_point(binary, work_dir, config_text, parameter, value, seed):
     stem = "%s_%g_seed%d" % (parameter, value, seed)
     config_path = os.path.join(work_dir, stem + ".pbtxt")
@@ -125,34 +152,28 @@ def main():
         results = [f.result() for f in futures]
 
     table_path = os.path.join(work_dir, "%s_sweep.csv" % args.parameter)
-    rows = []
-    nan = float("nan")
     for value, seed, r in results:
         if "error" in r:
             print("%s = %g seed %d failed: %s" % (args.parameter, value, seed, r["error"]))
-    for value in values:
-        good = [r for v, s, r in results if v == value and "error" not in r]
-        failed = sum(1 for v, s, r in results if v == value and "error" in r)
-        angles = [r["angle_of_repose_deg"] for r in good]
-        mean = sum(angles) / len(angles) if angles else nan
-        sd = (math.sqrt(sum((a - mean) ** 2 for a in angles) / (len(angles) - 1))
-              if len(angles) > 1 else nan)
-        height = sum(r["pile_height_m"] for r in good) / len(good) if good else nan
-        rows.append((value, len(angles), mean, sd, height, failed))
+    rows = summarize(values, results)
     with open(table_path + ".tmp", "w", newline="") as out:
         writer = csv.writer(out)
         writer.writerow([args.parameter, "runs", "theta_r_deg", "theta_r_sd_deg", "pile_height_m",
-                         "failed_runs"])
+                         "failed_runs", "theta_r_lower_half_deg", "theta_r_upper_half_deg"])
         for row in rows:
-            writer.writerow(["%g" % row[0], row[1], "%.3f" % row[2], "%.3f" % row[3], "%.5g" % row[4],
-                             row[5]])
+            writer.writerow(["%g" % row["value"], row["runs"], "%.3f" % row["mean"],
+                             "%.3f" % row["sd"], "%.5g" % row["height"], row["failed"],
+                             "%.3f" % row["lower_half"], "%.3f" % row["upper_half"]])
     os.replace(table_path + ".tmp", table_path)
 
     print("thesis Fig. %s: theta_r against %s (%s), measured %.2f +- %.3f deg" %
           (figure, symbol, os.path.basename(args.config), MEASURED_DEG, MEASURED_SD_DEG))
-    print("%10s %5s %12s %10s %7s" % (symbol, "runs", "theta_r_deg", "sd_deg", "failed"))
-    for value, runs, mean, sd, _, failed in rows:
-        print("%10g %5d %12.2f %10.2f %7d" % (value, runs, mean, sd, failed))
+    print("%10s %5s %12s %10s %7s %11s %11s" % (symbol, "runs", "theta_r_deg", "sd_deg", "failed",
+                                                  "lower_half", "upper_half"))
+    for row in rows:
+        print("%10g %5d %12.2f %10.2f %7d %11.2f %11.2f" % (
+            row["value"], row["runs"], row["mean"], row["sd"], row["failed"], row["lower_half"],
+            row["upper_half"]))
     print("wrote %s" % table_path)
 
     try:
@@ -166,10 +187,16 @@ def main():
     ax.axhspan(MEASURED_DEG - MEASURED_SD_DEG, MEASURED_DEG + MEASURED_SD_DEG, color="0.85",
                label="experiment (thesis App. C.1)")
     ax.axhline(MEASURED_DEG, color="0.5", lw=1)
-    measured = [r for r in rows if r[1] > 0]
-    ax.errorbar([r[0] for r in measured], [r[2] for r in measured],
-                yerr=[0 if math.isnan(r[3]) else r[3] for r in measured], fmt="o-", color="C0",
-                capsize=3, label="this engine")
+    measured = [r for r in rows if r["runs"] > 0]
+    ax.errorbar([r["value"] for r in measured], [r["mean"] for r in measured],
+                yerr=[0 if math.isnan(r["sd"]) else r["sd"] for r in measured], fmt="o-",
+                color="C0", capsize=3, label="this engine, flank 20-80 %")
+    halves = [r for r in measured if not math.isnan(r["upper_half"])]
+    if halves:
+        ax.plot([r["value"] for r in halves], [r["upper_half"] for r in halves], "^--", color="C1",
+                label="upper half of the flank (50-90 %)")
+        ax.plot([r["value"] for r in halves], [r["lower_half"] for r in halves], "v--", color="C2",
+                label="lower half (20-50 %)")
     ax.set_xlabel(axis_label)
     ax.set_ylabel(r"$\theta_r$ [deg]")
     ax.legend(frameon=False, fontsize=8)

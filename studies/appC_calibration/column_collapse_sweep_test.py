@@ -42,5 +42,28 @@ class VariantTest(unittest.TestCase):
         self.assertEqual(sweep.read_results(path), {"angle_of_repose_deg": 11.0321, "pile_height_m": 0.009})
 
 
+class SummarizeTest(unittest.TestCase):
+    def test_rows_hold_means_spread_failures_and_halves(self):
+        def run(angle, lower, upper):
+            return {"angle_of_repose_deg": angle, "pile_height_m": 0.01,
+                    "angle_of_repose_lower_half_deg": lower, "angle_of_repose_upper_half_deg": upper}
+        results = [(0.07, 1, run(11.0, 9.0, 13.0)), (0.07, 2, run(12.0, 10.0, 14.0)),
+                   (0.2, 1, run(14.0, 12.0, 16.0)), (0.2, 2, {"error": "left the domain"})]
+        rows = sweep.summarize([0.07, 0.2], results)
+        self.assertEqual([r["runs"] for r in rows], [2, 1])
+        self.assertEqual([r["failed"] for r in rows], [0, 1])
+        self.assertAlmostEqual(rows[0]["mean"], 11.5)
+        self.assertAlmostEqual(rows[0]["sd"], 0.5 ** 0.5)
+        self.assertAlmostEqual(rows[0]["lower_half"], 9.5)
+        self.assertAlmostEqual(rows[0]["upper_half"], 13.5)
+        self.assertTrue(rows[1]["sd"] != rows[1]["sd"])  # one run: no spread (NaN)
+
+    def test_halves_are_nan_when_a_run_does_not_report_them(self):
+        results = [(0.07, 1, {"angle_of_repose_deg": 9.0, "pile_height_m": 0.003})]
+        row = sweep.summarize([0.07], results)[0]
+        self.assertEqual(row["mean"], 9.0)
+        self.assertTrue(row["upper_half"] != row["upper_half"])
+
+
 if __name__ == "__main__":
     unittest.main()
