@@ -60,6 +60,20 @@ TEST(ConfigValidationTest, ZeroDensity) {
   ExpectRejected(study, "materials[0].density_kg_per_m3", "got 0");
 }
 
+// Random sequential deposition cannot reach more (it placed 5,137 of 6,036 beads at 0.6).
+TEST(ConfigValidationTest, GluedCoverageBeyondWhatDepositionReaches) {
+  proto::Study study = Valid();
+  int glued = -1;
+  for (int s = 0; s < study.particles_size(); ++s) {
+    if (study.particles(s).has_glued_layer()) glued = s;
+  }
+  ASSERT_GE(glued, 0) << "the fixture has a glued layer";
+  study.mutable_particles(glued)->mutable_glued_layer()->set_coverage(0.6);
+  ExpectRejected(study, "glued_layer.coverage", "in (0, 0.5]");
+  study.mutable_particles(glued)->mutable_glued_layer()->set_coverage(0.5);
+  EXPECT_TRUE(ValidateStudy(study).ok()) << ValidateStudy(study);
+}
+
 TEST(ConfigValidationTest, RestitutionOutOfRange) {
   proto::Study study = Valid();
   study.mutable_contact()->mutable_default_pair()->set_restitution(1.5);

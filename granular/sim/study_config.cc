@@ -33,6 +33,9 @@ class CollectingErrors : public google::protobuf::io::ErrorCollector {
   std::string text_;
 };
 
+// Largest GluedLayer.coverage the deposition reaches (see ValidateParticles).
+constexpr double kMaxGluedCoverage = 0.5;
+
 absl::Status Range(bool ok, const std::string& field, const std::string& range, double value,
                    const std::string& unit = "") {
   if (ok) return absl::OkStatus();
@@ -531,9 +534,13 @@ absl::Status ValidateStudy(const proto::Study& study) {
           return absl::InvalidArgumentError(absl::StrCat(
               path, ".glued_layer.wall names unknown wall '", source.glued_layer().wall(), "'"));
         }
+        // Random sequential deposition jams near 0.55 and, within the build's attempt bound,
+        // stops at ~0.51 (placed 5,137 of 6,036 beads asked for at 0.6): beyond 0.5 a config
+        // would silently get less than it asks for.
         RETURN_IF_ERROR(Range(source.glued_layer().coverage() > 0.0 &&
-                                  source.glued_layer().coverage() <= 0.9,
-                              path + ".glued_layer.coverage", "in (0, 0.9]",
+                                  source.glued_layer().coverage() <= kMaxGluedCoverage,
+                              path + ".glued_layer.coverage",
+                              "in (0, 0.5] (random sequential deposition jams beyond)",
                               source.glued_layer().coverage()));
         RETURN_IF_ERROR(ValidateCylinderClip(source.glued_layer().inside_cylinder(),
                                              path + ".glued_layer.inside_cylinder"));
