@@ -74,10 +74,11 @@ def mean_of(runs, key):
 
 
 def summarize(values, results):
-    """One row per swept value from (value, seed, results) triples: runs, mean and sample sd of
-    theta_r, mean pile height, failed runs, and the mean theta_r of the flanks' halves."""
+    """One row per swept value, in increasing order (the figure joins them), from (value, seed,
+    results) triples: runs, mean and sample sd of theta_r, mean pile height, failed runs, and the
+    mean theta_r of the flanks' halves."""
     rows = []
-    for value in values:
+    for value in sorted(set(values)):
         good = [r for v, s, r in results if v == value and "error" not in r]
         angles = [r["angle_of_repose_deg"] for r in good]
         mean = mean_of(good, "angle_of_repose_deg")

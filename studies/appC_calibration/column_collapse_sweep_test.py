@@ -49,7 +49,8 @@ class SummarizeTest(unittest.TestCase):
                     "angle_of_repose_lower_half_deg": lower, "angle_of_repose_upper_half_deg": upper}
         results = [(0.07, 1, run(11.0, 9.0, 13.0)), (0.07, 2, run(12.0, 10.0, 14.0)),
                    (0.2, 1, run(14.0, 12.0, 16.0)), (0.2, 2, {"error": "left the domain"})]
-        rows = sweep.summarize([0.07, 0.2], results)
+        rows = sweep.summarize([0.2, 0.07], results)
+        self.assertEqual([r["value"] for r in rows], [0.07, 0.2])  # increasing, for the figure
         self.assertEqual([r["runs"] for r in rows], [2, 1])
         self.assertEqual([r["failed"] for r in rows], [0, 1])
         self.assertAlmostEqual(rows[0]["mean"], 11.5)
