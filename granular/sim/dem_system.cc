@@ -273,16 +273,18 @@ int DemSystem::OutsideAxis(int32_t i) const {
   return -1;
 }
 
+bool DemSystem::IsMembraneMember(int32_t i) const {
+  return static_cast<size_t>(i) < is_membrane_member_.size() && is_membrane_member_[i];
+}
+
 bool DemSystem::IsLeaver(int32_t i) const {
-  const bool member = static_cast<size_t>(i) < is_membrane_member_.size() && is_membrane_member_[i];
-  return particles_.is_free(i) && !member && OutsideAxis(i) >= 0;
+  return particles_.is_free(i) && !IsMembraneMember(i) && OutsideAxis(i) >= 0;
 }
 
 bool DemSystem::IsGluedOnRemovedWall(int32_t i) const {
   // A membrane's fixed members stay: dropping one would tear the membrane's bonds.
-  const bool member = static_cast<size_t>(i) < is_membrane_member_.size() && is_membrane_member_[i];
   const int32_t group = particles_.motion_group[i];
-  return group >= 0 && !member && !walls_[group].active;
+  return group >= 0 && !IsMembraneMember(i) && !walls_[group].active;
 }
 
 bool DemSystem::AnyGluedOnRemovedWall() const {

@@ -213,6 +213,7 @@ class DemSystem {
                bool remove_leavers = true);
   // First non-periodic axis along which particle i lies beyond the domain margin, or -1.
   int OutsideAxis(int32_t i) const;
+  bool IsMembraneMember(int32_t i) const;
   // True if free particle i, not a membrane member, lies beyond the domain margin.
   bool IsLeaver(int32_t i) const;
   // True if fixed particle i, not a membrane member, follows a wall that has been removed.

@@ -540,7 +540,8 @@ absl::Status ValidateStudy(const proto::Study& study) {
         RETURN_IF_ERROR(Range(source.glued_layer().coverage() > 0.0 &&
                                   source.glued_layer().coverage() <= kMaxGluedCoverage,
                               path + ".glued_layer.coverage",
-                              "in (0, 0.5] (random sequential deposition jams beyond)",
+                              absl::StrCat("in (0, ", kMaxGluedCoverage,
+                                           "] (random sequential deposition jams beyond)"),
                               source.glued_layer().coverage()));
         RETURN_IF_ERROR(ValidateCylinderClip(source.glued_layer().inside_cylinder(),
                                              path + ".glued_layer.inside_cylinder"));

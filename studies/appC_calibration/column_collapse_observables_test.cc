@@ -103,8 +103,8 @@ TEST(ColumnCollapseObservables, HalvesOfAConcavePileReadItsTwoSlopes) {
   // 20 degrees from the crest down to half the height, 10 degrees below: the whole-window fit
   // lies between, the halves find each slope.
   const double height = 20 * kDiameter;
-  const double kink = 0.5 * height / std::tan(20.0 * kPi / 180.0);
   const double tan_upper = std::tan(20.0 * kPi / 180.0), tan_lower = std::tan(10.0 * kPi / 180.0);
+  const double kink = 0.5 * height / tan_upper;
   const Snapshot pile = RoundPile(
       [&](double rho) {
         return rho < kink ? height - rho * tan_upper : 0.5 * height - (rho - kink) * tan_lower;
