@@ -36,20 +36,58 @@ Wall Wall::CylinderInside(const Eigen::Vector3d& axis_point, const Eigen::Vector
   return wall;
 }
 
-Eigen::Vector3d Wall::MovedPoint(const Eigen::Vector3d& x0, double time) const {
-  Eigen::Vector3d x = x0;
-  if (has_rotation_) x = rotation_.center + rotation_.RotationAt(time) * (x0 - rotation_.center);
-  if (has_translation_) x += translation_.DisplacementAt(time);
-  return x;
+RigidMotionAt Wall::VelocityFieldAt(double time) const {
+  RigidMotionAt motion;
+  motion.rotates = has_rotation_;
+  motion.translates = has_translation_;
+  if (has_rotation_) {
+    motion.center = rotation_.center;
+    motion.angular_velocity = AngularVelocity(time);
+  }
+  if (has_translation_) {
+    motion.displacement = translation_.DisplacementAt(time);
+    motion.translation_velocity = translation_.VelocityAt(time);
+  }
+  return motion;
+}
+
+RigidMotionAt Wall::MotionAt(double time) const {
+  RigidMotionAt motion = VelocityFieldAt(time);
+  if (has_rotation_) motion.rotation = rotation_.RotationAt(time);
+  return motion;
+}
+
+bool Wall::SurfaceInvariantUnderMotion() const {
+  // Directions within 1e-12 rad of the invariant ones: the surface then wobbles by at most
+  // 1e-12 of its size, far below any neighbour skin.
+  constexpr double kParallelTolerance = 1e-12;
+  const bool turns = has_rotation_ && rotation_.angular_speed != 0.0;
+  const bool slides = has_translation_ && translation_.velocity.squaredNorm() > 0.0;
+  if (!turns && !slides) return true;
+  if (shape_ == WallShape::kPlate) return false;
+  // normal0_ is the plane's normal or the cylinder's axis.
+  const bool axis_along_normal =
+      !turns || rotation_.axis.normalized().cross(normal0_).norm() <= kParallelTolerance;
+  const Eigen::Vector3d& velocity = translation_.velocity;
+  const double slide_tolerance = kParallelTolerance * velocity.norm();
+  if (shape_ == WallShape::kPlane) {
+    return axis_along_normal && (!slides || std::abs(velocity.dot(normal0_)) <= slide_tolerance);
+  }
+  // A cylinder turns about its own axis (its centre on that axis) and slides along it.
+  const Eigen::Vector3d offset = rotation_.center - point0_;
+  const bool centre_on_axis =
+      !turns || (offset - offset.dot(normal0_) * normal0_).norm() <= kParallelTolerance * radius_;
+  return axis_along_normal && centre_on_axis &&
+         (!slides || velocity.cross(normal0_).norm() <= slide_tolerance);
 }
 
 void Wall::UpdatePose(double time) {
   if (!has_rotation_ && !has_translation_) return;
-  point_ = MovedPoint(point0_, time);
+  const RigidMotionAt motion = MotionAt(time);
+  point_ = motion.MovedPoint(point0_);
   if (has_rotation_) {
-    const Eigen::Matrix3d rotation = rotation_.RotationAt(time);
-    normal_ = rotation * normal0_;
-    edge_ = rotation * edge0_;
+    normal_ = motion.rotation * normal0_;
+    edge_ = motion.rotation * edge0_;
   }
 }
 
@@ -104,14 +142,7 @@ Eigen::Vector3d Wall::AngularVelocity(double time) const {
 }
 
 Eigen::Vector3d Wall::VelocityAt(const Eigen::Vector3d& x, double time) const {
-  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
-  if (has_translation_) velocity = translation_.VelocityAt(time);
-  if (!has_rotation_) return velocity;
-  // The rotation centre travels with the translation: x − c(t), c(t) = c + displacement.
-  const Eigen::Vector3d center =
-      has_translation_ ? Eigen::Vector3d(rotation_.center + translation_.DisplacementAt(time))
-                       : rotation_.center;
-  return velocity + AngularVelocity(time).cross(x - center);
+  return VelocityFieldAt(time).VelocityAt(x);
 }
 
 }  // namespace granular

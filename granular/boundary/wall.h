@@ -43,6 +43,38 @@ struct PrescribedTranslationMotion {
   }
 };
 
+// A wall's prescribed motion evaluated at one time, so that moving many points with it (the
+// glued beads of a turning drum) costs one rotation matrix per step instead of one per point.
+// Rotation about `center` first, then translation. Wall::MovedPoint and Wall::VelocityAt are
+// this map's, so both routes give the same bits.
+struct RigidMotionAt {
+  bool rotates = false;
+  bool translates = false;
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();                // rotation centre, time 0 [m]
+  Eigen::Vector3d displacement = Eigen::Vector3d::Zero();          // [m]
+  Eigen::Vector3d translation_velocity = Eigen::Vector3d::Zero();  // [m/s]
+  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();      // [rad/s]
+
+  // Where a point that was at `x0` at time 0 is now [m].
+  Eigen::Vector3d MovedPoint(const Eigen::Vector3d& x0) const {
+    Eigen::Vector3d x = x0;
+    if (rotates) x = center + rotation * (x0 - center);
+    if (translates) x += displacement;
+    return x;
+  }
+  // Velocity of the moving material at the point `x` [m/s].
+  Eigen::Vector3d VelocityAt(const Eigen::Vector3d& x) const {
+    Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+    if (translates) velocity = translation_velocity;
+    if (!rotates) return velocity;
+    // The rotation centre travels with the translation: x − c(t), c(t) = c + displacement.
+    const Eigen::Vector3d center_now =
+        translates ? Eigen::Vector3d(center + displacement) : center;
+    return velocity + angular_velocity.cross(x - center_now);
+  }
+};
+
 // Where a sphere centre stands relative to a wall.
 struct WallProximity {
   double distance;              // centre to surface along `normal` [m]
@@ -73,8 +105,18 @@ class Wall {
   }
   bool has_translation() const { return has_translation_; }
   const PrescribedTranslationMotion& translation() const { return translation_; }
+  // The prescribed motion at `time` (the identity for a wall that does not move).
+  RigidMotionAt MotionAt(double time) const;
   // Where the prescribed motion takes a point that was at `x0` at time 0 [m].
-  Eigen::Vector3d MovedPoint(const Eigen::Vector3d& x0, double time) const;
+  Eigen::Vector3d MovedPoint(const Eigen::Vector3d& x0, double time) const {
+    return MotionAt(time).MovedPoint(x0);
+  }
+  // True when the motion maps the surface onto itself, so that only the wall's material moves
+  // and every distance to the surface stays what it was: no motion, a cylinder turning about
+  // its own axis or sliding along it, a plane turning about an axis along its normal or
+  // sliding within itself (a drum's mantle and end walls, a shear cell's sliding platen).
+  // A plate's edges move with any motion.
+  bool SurfaceInvariantUnderMotion() const;
 
   // Moves the wall to its pose at `time` (walls without prescribed motion stay put).
   void UpdatePose(double time);
@@ -89,6 +131,9 @@ class Wall {
   WallShape shape() const { return shape_; }
 
  private:
+  // MotionAt without the rotation matrix (and its trigonometry): all a velocity needs.
+  RigidMotionAt VelocityFieldAt(double time) const;
+
   WallShape shape_ = WallShape::kPlane;
   // Reference pose (time 0) and current pose.
   Eigen::Vector3d point0_, normal0_, edge0_;

@@ -1,6 +1,8 @@
 #include "granular/boundary/wall.h"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "gtest/gtest.h"
 
@@ -110,6 +112,96 @@ TEST(WallTest, RotatingAndTranslatingVelocityMatchesMotion) {
   const Eigen::Vector3d numeric =
       (wall.MovedPoint(x0, t + dt) - wall.MovedPoint(x0, t - dt)) / (2.0 * dt);
   EXPECT_NEAR((wall.VelocityAt(x, t) - numeric).norm(), 0.0, 1e-9);
+}
+
+// The motion evaluated once (as the engine moves a drum's glued beads) is the motion
+// evaluated per point, bit for bit, and turns a point by the prescribed angle: a quarter turn
+// about z through (1, 0, 0) mm takes (2, 0, 0) mm to (1, 1, 0) mm.
+TEST(WallTest, MotionAtIsMovedPointAndVelocityAt) {
+  Wall wall = Wall::Plane(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ());
+  PrescribedRotationMotion rotation;
+  rotation.center = Eigen::Vector3d(1e-3, 0, 0);
+  rotation.axis = Eigen::Vector3d::UnitZ();
+  rotation.angular_speed = M_PI / 2;  // a quarter turn per second
+  wall.set_rotation(rotation);
+  const RigidMotionAt motion = wall.MotionAt(1.0);
+  const Eigen::Vector3d x0(2e-3, 0, 0);
+  const Eigen::Vector3d x = motion.MovedPoint(x0);
+  EXPECT_NEAR((x - Eigen::Vector3d(1e-3, 1e-3, 0)).norm(), 0.0, kTolerance);
+  EXPECT_EQ(x, wall.MovedPoint(x0, 1.0));
+  EXPECT_EQ(motion.VelocityAt(x), wall.VelocityAt(x, 1.0));
+  PrescribedTranslationMotion translation;
+  translation.velocity = Eigen::Vector3d(3e-3, -1e-3, 2e-3);
+  wall.set_translation(translation);
+  const RigidMotionAt both = wall.MotionAt(0.3);
+  EXPECT_EQ(both.MovedPoint(x0), wall.MovedPoint(x0, 0.3));
+  EXPECT_EQ(both.VelocityAt(x), wall.VelocityAt(x, 0.3));
+}
+
+Wall Turning(Wall wall, const Eigen::Vector3d& center, const Eigen::Vector3d& axis) {
+  PrescribedRotationMotion motion;
+  motion.center = center;
+  motion.axis = axis;
+  motion.angular_speed = 1.0;  // [rad/s]
+  wall.set_rotation(motion);
+  return wall;
+}
+
+Wall Sliding(Wall wall, const Eigen::Vector3d& velocity) {
+  PrescribedTranslationMotion motion;
+  motion.velocity = velocity;
+  wall.set_translation(motion);
+  return wall;
+}
+
+// Which motions leave a surface in place (the engine then skips walls out of reach, as it
+// does static ones). Over a turn and a slide, the distance of a fixed point to every wall
+// called invariant must not change, and to every other one it must.
+TEST(WallTest, SurfaceInvariantUnderMotionIsExactlyTheMotionsThatKeepDistances) {
+  const Eigen::Vector3d probe(1e-3, 2e-3, 3e-3);
+  const Eigen::Vector3d x = Eigen::Vector3d::UnitX(), y = Eigen::Vector3d::UnitY(),
+                        z = Eigen::Vector3d::UnitZ(), origin = Eigen::Vector3d::Zero();
+  const Eigen::Vector3d off(0, 1e-3, 0);
+  const Wall plane = Wall::Plane(origin, z);
+  const Wall mantle = Wall::CylinderInside(origin, x, 0.01);
+  const Wall plate = Wall::Plate(origin, z, x, 5e-3, 5e-3);
+  struct Case {
+    const char* name;
+    Wall wall;
+    bool invariant;
+  };
+  const std::vector<Case> cases = {
+      {"static plane", plane, true},
+      {"static plate", plate, true},
+      {"plane turning about its normal, off-centre", Turning(plane, off, z), true},
+      {"plane turning about an in-plane axis", Turning(plane, off, x), false},
+      {"plane sliding within itself", Sliding(plane, Eigen::Vector3d(1e-3, 2e-3, 0)), true},
+      {"plane moving along its normal", Sliding(plane, 1e-3 * z), false},
+      {"drum end wall turning and sliding within", Sliding(Turning(plane, off, z), 1e-3 * x), true},
+      {"mantle turning about its axis", Turning(mantle, 4e-3 * x, x), true},
+      {"mantle turning about a parallel axis", Turning(mantle, off, x), false},
+      {"mantle turning about a crossing axis", Turning(mantle, origin, y), false},
+      {"mantle sliding along its axis", Sliding(mantle, 2e-3 * x), true},
+      {"mantle sliding across its axis", Sliding(mantle, 2e-3 * y), false},
+      {"plate turning about its normal", Turning(plate, 6e-3 * x, z), false},
+      {"plate sliding within its plane", Sliding(plate, 4e-3 * x), false},
+  };
+  for (const Case& c : cases) {
+    Wall wall = c.wall;
+    EXPECT_EQ(wall.SurfaceInvariantUnderMotion(), c.invariant) << c.name;
+    wall.UpdatePose(0.0);
+    const double before = wall.Proximity(probe).distance;
+    double largest_change = 0.0;
+    for (const double time : {0.4, 1.3, 2.9}) {
+      wall.UpdatePose(time);
+      largest_change = std::max(largest_change, std::abs(wall.Proximity(probe).distance - before));
+    }
+    if (c.invariant) {
+      EXPECT_LT(largest_change, 1e-15) << c.name;
+    } else {
+      EXPECT_GT(largest_change, 1e-5) << c.name;  // the probe is millimetres from each wall
+    }
+  }
 }
 
 }  // namespace

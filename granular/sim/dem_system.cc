@@ -438,7 +438,8 @@ void DemSystem::MarkWallsOutOfReach() {
   const double reach = 0.5 * settings_.neighbor_skin;
   for (int w = 0; w < wall_count; ++w) {
     const Wall& wall = walls_[w].geometry;
-    if (wall.has_rotation() || wall.has_translation()) continue;
+    // A drum's mantle turns but stays where it is: a distance to it keeps its bound.
+    if (!wall.SurfaceInvariantUnderMotion()) continue;
     for (int32_t i = 0; i < n; ++i) {
       if (!particles_.is_free(i)) continue;
       const size_t slot = static_cast<size_t>(i) * wall_count + w;
@@ -465,15 +466,21 @@ void DemSystem::UpdateWalls() {
 }
 
 bool DemSystem::ApplyPrescribedMotion() {
+  wall_motions_.resize(walls_.size());
+  for (size_t w = 0; w < walls_.size(); ++w) {
+    wall_motions_[w] = walls_[w].geometry.MotionAt(time_);
+  }
   bool moved_far = false;
-  for (int32_t i = 0; i < particles_.size(); ++i) {
+  const int32_t n = particles_.size();
+#pragma omp parallel for schedule(static) reduction(|| : moved_far)
+  for (int32_t i = 0; i < n; ++i) {
     const int32_t group = particles_.motion_group[i];
     if (group < 0) continue;  // free, or static fixed
-    const Wall& wall = walls_[group].geometry;
-    if (!wall.has_rotation() && !wall.has_translation()) continue;
-    particles_.position[i] = wall.MovedPoint(particles_.reference_position[i], time_);
-    particles_.velocity[i] = wall.VelocityAt(particles_.position[i], time_);
-    particles_.angular_velocity[i] = wall.AngularVelocity(time_);
+    const RigidMotionAt& motion = wall_motions_[group];
+    if (!motion.rotates && !motion.translates) continue;
+    particles_.position[i] = motion.MovedPoint(particles_.reference_position[i]);
+    particles_.velocity[i] = motion.VelocityAt(particles_.position[i]);
+    particles_.angular_velocity[i] = motion.angular_velocity;
     moved_far = moved_far || list_.MovedTooFar(i, particles_.position[i]);
   }
   return moved_far;

@@ -299,11 +299,15 @@ class DemSystem {
   // Particle-wall contacts, dense: index i * walls + w.
   std::vector<ContactHistory> wall_history_;
   std::vector<Eigen::Vector3d> wall_force_;
-  // Per (particle, wall) slot, set at each neighbour-list build: 1 when the wall cannot move
-  // and the sphere's surface (an LS body's bounding sphere) is more than skin/2 from it. The
-  // wall distance changes by at most the centre's displacement, which stays below skin/2 until
-  // the next build, so such a pair cannot touch before then and the force pass skips it.
+  // Per (particle, wall) slot, set at each neighbour-list build: 1 when the wall's surface
+  // cannot move (Wall::SurfaceInvariantUnderMotion: static, or a drum's mantle turning about
+  // its axis) and the sphere's surface (an LS body's bounding sphere) is more than skin/2 from
+  // it. The wall distance changes by at most the centre's displacement, which stays below
+  // skin/2 until the next build, so such a pair cannot touch before then and the force pass
+  // skips it.
   std::vector<uint8_t> wall_out_of_reach_;
+  // Each wall's motion at the current step, evaluated once for all its glued particles.
+  std::vector<RigidMotionAt> wall_motions_;
   // Prefix sums of the force blocks' work estimates (rows + listed pairs), set at each build.
   std::vector<int64_t> block_work_prefix_;
 

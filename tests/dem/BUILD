@@ -43,6 +43,7 @@ cc_test(
     "centered_damped_test",
     "energy_test",
     "removed_wall_test",
+    "moving_wall_reach_test",
 ]]
 
 cc_library(
