@@ -197,6 +197,11 @@ absl::StatusOr<RunRecord> RunStudy(const proto::Study& study, const RunOptions& 
     record.time_series.samples.push_back(Sample(system));
   }
 
+  // The progress line's total: the stages still to run at their full length after the
+  // current one's start (a restart may come after a stage that stopped early).
+  int64_t eta_total_steps = runner.stage_start_step;
+  for (size_t k = runner.stage; k < stage_steps.size(); ++k) eta_total_steps += stage_steps[k];
+
   auto write_checkpoint = [&]() -> absl::Status {
     ByteWriter out;
     PutSystemState(system.Save(), out);
@@ -281,6 +286,8 @@ absl::StatusOr<RunRecord> RunStudy(const proto::Study& study, const RunOptions& 
         }
       }
       if (step >= stage_end) stage_done = true;
+      // A stage that stopped early takes its unrun steps out of the ETA's total.
+      if (stage_done && step < stage_end) eta_total_steps -= stage_end - step;
       const bool frames_on =
           frames_stage < 0 || runner.stage >= frames_stage ||
           (stage_done && runner.stage + 1 == frames_stage);
@@ -305,12 +312,19 @@ absl::StatusOr<RunRecord> RunStudy(const proto::Study& study, const RunOptions& 
           last_report = now;
           const double elapsed = std::chrono::duration<double>(now - started).count();
           const double rate = (step - first_step) / elapsed;
-          const double eta = (planned_steps - step) / std::max(rate, 1e-9);
+          const double eta = (eta_total_steps - step) / std::max(rate, 1e-9);
+          // Until the last stage that may stop early has stopped, the total is an upper bound.
+          bool may_stop_early = false;
+          for (int k = runner.stage; k < study.stages_size(); ++k) {
+            may_stop_early = may_stop_early || study.stages(k).has_until_steady() ||
+                             study.stages(k).stop_below_kinetic_energy_per_particle_j() > 0.0;
+          }
           std::fprintf(stderr,
-                       "%s[%s] t = %.4f s  step %lld/%lld  %.3g steps/s  %.3g particle-steps/s  "
-                       "ETA %s   %s",
+                       "%s[%s] t = %.4f s  step %lld/%s%lld  %.3g steps/s  %.3g particle-steps/s  "
+                       "ETA %s%s   %s",
                        terminal ? "\r" : "", stage.name().c_str(), system.time(), static_cast<long long>(step),
-                       static_cast<long long>(planned_steps), rate, rate * system.particles().size(),
+                       may_stop_early ? "≤" : "", static_cast<long long>(eta_total_steps), rate,
+                       rate * system.particles().size(), may_stop_early ? "≤ " : "",
                        FormatDuration(std::max(0.0, eta)).c_str(), terminal ? "" : "\n");
           std::fflush(stderr);
         }
