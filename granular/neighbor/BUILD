@@ -10,10 +10,12 @@ cc_library(
     name = "verlet_list",
     srcs = ["verlet_list.cc"],
     hdrs = ["verlet_list.h"],
+    copts = ["-fopenmp"],
     deps = [
         ":periodic_box",
         "//granular/common:check",
         "@system_libs//:eigen",
+        "@system_libs//:openmp",
     ],
 )
 
@@ -21,9 +23,11 @@ cc_test(
     name = "verlet_list_test",
     size = "small",
     srcs = ["verlet_list_test.cc"],
+    copts = ["-fopenmp"],
     deps = [
         ":verlet_list",
         "//granular/common:rng",
         "@system_libs//:gtest_main",
+        "@system_libs//:openmp",
     ],
 )

@@ -7,6 +7,10 @@
 
 #include "granular/common/check.h"
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 namespace granular {
 namespace {
 
@@ -196,20 +200,71 @@ void VerletList::BuildOneGrid(const std::vector<Eigen::Vector3d>& positions,
   std::vector<int32_t> all(n);
   std::iota(all.begin(), all.end(), 0);
   const CellIndex cells = SortIntoCells(grid, box, positions, all);
-  std::vector<std::pair<int32_t, uint8_t>> row;
-  for (int32_t i = 0; i < n; ++i) {
-    row.clear();
-    ForNeighbourCells(grid, cells, grid.Coordinates(positions[i], box), {1, 1, 1},
-                      [&](int32_t j, uint8_t shift_index) {
-                        if (j <= i || (!pairable[i] && !pairable[j])) return;
-                        const Eigen::Vector3d separation =
-                            positions[i] - positions[j] - shifts_[shift_index];
-                        const double reach = radii[i] + radii[j] + skin_;
-                        if (separation.squaredNorm() < reach * reach) {
-                          row.emplace_back(j, shift_index);
-                        }
-                      });
-    AppendRow(i, &row);
+  // Each row is found and sorted on its own, so threads build contiguous ranges of rows into
+  // their own buffers; joined in row order they are the serial build's list, bit for bit.
+  struct RowRange {
+    std::vector<int32_t> second;
+    std::vector<uint8_t> shift_index;
+    std::vector<int64_t> row_end;  // within the range, per row
+  };
+  std::vector<RowRange> ranges;
+#pragma omp parallel
+  {
+#ifdef _OPENMP
+    const int threads = omp_get_num_threads();
+    const int thread = omp_get_thread_num();
+#else
+    const int threads = 1;
+    const int thread = 0;
+#endif
+#pragma omp single
+    ranges.resize(threads);
+    const int32_t begin = static_cast<int32_t>(int64_t{n} * thread / threads);
+    const int32_t end = static_cast<int32_t>(int64_t{n} * (thread + 1) / threads);
+    RowRange& range = ranges[thread];
+    range.row_end.reserve(end - begin);
+    std::vector<std::pair<int32_t, uint8_t>> row;
+    for (int32_t i = begin; i < end; ++i) {
+      row.clear();
+      ForNeighbourCells(grid, cells, grid.Coordinates(positions[i], box), {1, 1, 1},
+                        [&](int32_t j, uint8_t shift_index) {
+                          if (j <= i || (!pairable[i] && !pairable[j])) return;
+                          const Eigen::Vector3d separation =
+                              positions[i] - positions[j] - shifts_[shift_index];
+                          const double reach = radii[i] + radii[j] + skin_;
+                          if (separation.squaredNorm() < reach * reach) {
+                            row.emplace_back(j, shift_index);
+                          }
+                        });
+      SortRow(&row);
+      for (const auto& [j, shift_index] : row) {
+        range.second.push_back(j);
+        range.shift_index.push_back(shift_index);
+      }
+      range.row_end.push_back(static_cast<int64_t>(range.second.size()));
+    }
+  }
+  std::vector<int64_t> range_start(ranges.size() + 1, 0);
+  for (size_t t = 0; t < ranges.size(); ++t) {
+    range_start[t + 1] = range_start[t] + static_cast<int64_t>(ranges[t].second.size());
+  }
+  first_.resize(range_start.back());
+  second_.resize(range_start.back());
+  shift_index_.resize(range_start.back());
+  const int range_count = static_cast<int>(ranges.size());
+#pragma omp parallel for schedule(static, 1)
+  for (int t = 0; t < range_count; ++t) {
+    const int32_t begin = static_cast<int32_t>(int64_t{n} * t / range_count);
+    const RowRange& range = ranges[t];
+    std::copy(range.second.begin(), range.second.end(), second_.begin() + range_start[t]);
+    std::copy(range.shift_index.begin(), range.shift_index.end(),
+              shift_index_.begin() + range_start[t]);
+    int64_t pair = range_start[t];
+    for (size_t k = 0; k < range.row_end.size(); ++k) {
+      const int32_t i = begin + static_cast<int32_t>(k);
+      row_offsets_[i + 1] = range_start[t] + range.row_end[k];
+      for (; pair < row_offsets_[i + 1]; ++pair) first_[pair] = i;
+    }
   }
 }
 
@@ -286,9 +341,20 @@ bool VerletList::BuildTwoLevel(const std::vector<Eigen::Vector3d>& positions,
   return true;
 }
 
-void VerletList::AppendRow(int32_t i, std::vector<std::pair<int32_t, uint8_t>>* row) {
+void VerletList::SortRow(std::vector<std::pair<int32_t, uint8_t>>* row) {
   // Sorted rows make the pair order a function of the configuration alone.
   std::sort(row->begin(), row->end());
+}
+
+int64_t VerletList::FindPair(int32_t i, int32_t j) const {
+  const auto row_first = second_.begin() + row_offsets_[i];
+  const auto row_last = second_.begin() + row_offsets_[i + 1];
+  const auto it = std::lower_bound(row_first, row_last, j);
+  return it != row_last && *it == j ? static_cast<int64_t>(it - second_.begin()) : -1;
+}
+
+void VerletList::AppendRow(int32_t i, std::vector<std::pair<int32_t, uint8_t>>* row) {
+  SortRow(row);
   for (const auto& [j, shift_index] : *row) {
     first_.push_back(i);
     second_.push_back(j);

@@ -42,9 +42,16 @@ class VerletList {
   }
 
   int64_t pair_count() const { return static_cast<int64_t>(second_.size()); }
+  // Particles the list was built for (0 before the first build).
+  int32_t row_count() const {
+    return row_offsets_.empty() ? 0 : static_cast<int32_t>(row_offsets_.size() - 1);
+  }
   // Pairs of particle i as first member: [row_begin(i), row_begin(i+1)).
   int64_t row_begin(int32_t i) const { return row_offsets_[i]; }
   int32_t second(int64_t pair) const { return second_[pair]; }
+  // The pair of particles i < j, or -1 when they are not listed (rows are sorted by j, and a
+  // j appears at most once in a row: periodic axes hold at least three cells).
+  int64_t FindPair(int32_t i, int32_t j) const;
   const Eigen::Vector3d& shift(int64_t pair) const { return shifts_[shift_index_[pair]]; }
   // Pairs in which particle j is second member: transposed_[transposed_offsets_[j] ..].
   int64_t transposed_begin(int32_t j) const { return transposed_offsets_[j]; }
@@ -75,6 +82,8 @@ class VerletList {
   bool BuildTwoLevel(const std::vector<Eigen::Vector3d>& positions,
                      const std::vector<double>& radii, const std::vector<uint8_t>& pairable,
                      const PeriodicBox& box);
+  // Sorts a row's (j, shift index) entries.
+  static void SortRow(std::vector<std::pair<int32_t, uint8_t>>* row);
   // Sorts row i's (j, shift index) entries and appends them as row i.
   void AppendRow(int32_t i, std::vector<std::pair<int32_t, uint8_t>>* row);
 

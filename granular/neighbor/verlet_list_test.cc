@@ -1,6 +1,9 @@
 #include "granular/neighbor/verlet_list.h"
 
+#include <omp.h>
+
 #include <algorithm>
+#include <array>
 #include <set>
 #include <utility>
 
@@ -28,6 +31,8 @@ void ExpectMatchesBruteForce(const PeriodicBox& box, const std::vector<Eigen::Ve
       const Eigen::Vector3d separation = positions[i] - positions[j] - list.shift(p);
       EXPECT_LT(separation.norm(), radii[i] + radii[j] + skin);
       EXPECT_TRUE(found.emplace(i, j).second) << "pair listed twice";
+      EXPECT_EQ(list.first_of(p), i);
+      EXPECT_EQ(list.FindPair(i, j), p);
     }
   }
   std::set<std::pair<int, int>> expected;
@@ -40,6 +45,11 @@ void ExpectMatchesBruteForce(const PeriodicBox& box, const std::vector<Eigen::Ve
     }
   }
   EXPECT_EQ(found, expected);
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      if (expected.count({i, j}) == 0) EXPECT_EQ(list.FindPair(i, j), -1);
+    }
+  }
   EXPECT_GT(expected.size(), min_expected_pairs);  // the fixture really has pairs of each kind
 
   int64_t seen = 0;
@@ -78,6 +88,43 @@ TEST(VerletListTest, MatchesBruteForceWithPeriodicImages) {
   double max_radius = 0.0;
   for (double r : radii) max_radius = std::max(max_radius, r);
   EXPECT_EQ(list.cell_size(), 2.0 * max_radius + 0.1e-3);
+}
+
+// The rows are built by as many threads as OpenMP gives; the list must not depend on how many.
+TEST(VerletListTest, ListIsTheSameForAnyThreadCount) {
+  PeriodicBox box;
+  box.min = Eigen::Vector3d(0, 0, 0);
+  box.max = Eigen::Vector3d(10e-3, 8e-3, 12e-3);
+  box.periodic[0] = true;
+  Rng rng(2);
+  const int n = 1500;
+  std::vector<Eigen::Vector3d> positions(n);
+  std::vector<double> radii(n);
+  for (int i = 0; i < n; ++i) {
+    positions[i] = Eigen::Vector3d(rng.Uniform(0, 10e-3), rng.Uniform(0, 8e-3),
+                                   rng.Uniform(0, 12e-3));
+    radii[i] = rng.Uniform(0.4e-3, 0.6e-3);
+  }
+  std::vector<uint8_t> pairable(n, 1);
+  for (int i = 0; i < n; i += 7) pairable[i] = 0;  // some unpairable (glued) particles
+  auto build = [&](int threads) {
+    omp_set_num_threads(threads);
+    VerletList list;
+    list.Build(positions, radii, pairable, box, 0.1e-3);
+    std::vector<std::array<int64_t, 4>> pairs;
+    for (int i = 0; i < n; ++i) {
+      for (int64_t p = list.row_begin(i); p < list.row_begin(i + 1); ++p) {
+        pairs.push_back({i, list.first_of(p), list.second(p),
+                         static_cast<int64_t>(list.shift(p).x() * 1e9)});
+      }
+    }
+    return pairs;
+  };
+  const auto one = build(1);
+  EXPECT_GT(one.size(), 1000u);
+  EXPECT_EQ(build(2), one);
+  EXPECT_EQ(build(3), one);
+  EXPECT_EQ(build(7), one);
 }
 
 // Large bodies among many small ones (frames of bounding radius ~7 mm in a membrane of 0.5 mm

@@ -247,6 +247,8 @@ DemSystem::CollectPairHistories() const {
   absl::flat_hash_map<std::pair<int64_t, int64_t>, ContactHistory> histories;
   // Before the first build (Initialize) the list has no rows to read.
   if (pair_touching_.empty()) return histories;
+  // Sized once: a drum rebuilds every few dozen steps, and growing the map was ~1.5 % of a run.
+  histories.reserve(std::count(pair_touching_.begin(), pair_touching_.end(), uint8_t{1}));
   for (int32_t i = 0; i < particles_.size(); ++i) {
     for (int64_t p = list_.row_begin(i); p < list_.row_begin(i + 1); ++p) {
       if (!pair_touching_[p]) continue;
@@ -301,7 +303,19 @@ void DemSystem::RemoveWall(int w) {
 
 void DemSystem::Rebuild(const HistoryMap* saved_histories, const RecordMap* saved_records,
                         bool remove_leavers) {
-  HistoryMap histories = saved_histories != nullptr ? *saved_histories : CollectPairHistories();
+  // Between two builds nothing reorders the particles, so a rebuild can carry each touching
+  // pair's history from the old list to the new one by index (the old list is kept until the
+  // new one is built): no map of every contact, and rows carried in parallel. A checkpoint's
+  // histories come keyed by particle ids instead.
+  const bool carry_by_index =
+      saved_histories == nullptr && list_.row_count() == particles_.size() &&
+      static_cast<int64_t>(pair_touching_.size()) == list_.pair_count();
+  HistoryMap histories;
+  if (saved_histories != nullptr) {
+    histories = *saved_histories;
+  } else if (!carry_by_index) {
+    histories = CollectPairHistories();
+  }
   RecordMap records = saved_records != nullptr ? *saved_records : CollectLevelSetRecords();
 
   for (int32_t i = 0; i < particles_.size(); ++i) {
@@ -358,6 +372,10 @@ void DemSystem::Rebuild(const HistoryMap* saved_histories, const RecordMap* save
 
   pairable_.resize(particles_.size());
   for (int32_t i = 0; i < particles_.size(); ++i) pairable_[i] = particles_.is_free(i) ? 1 : 0;
+  // The old list and its pair state become the previous ones; their buffers are reused.
+  std::swap(list_, previous_list_);
+  pair_history_.swap(previous_pair_history_);
+  pair_touching_.swap(previous_pair_touching_);
   list_.Build(particles_.position, particles_.radius, pairable_, settings_.box,
               settings_.neighbor_skin);
   ++rebuild_count_;
@@ -398,7 +416,28 @@ void DemSystem::Rebuild(const HistoryMap* saved_histories, const RecordMap* save
     }
     crossing_offsets_[j + 1] = static_cast<int64_t>(crossing_pairs_.size());
   }
-  for (int32_t i = 0; i < particles_.size(); ++i) {
+  if (carry_by_index) {
+    // Particle k of the new order was particle order[k] of the old one; an old pair is stored
+    // under its member first in memory, with its history seen from that member.
+#pragma omp parallel for schedule(static)
+    for (int32_t i = 0; i < n; ++i) {
+      const int32_t old_i = order[i];
+      for (int64_t p = list_.row_begin(i); p < list_.row_begin(i + 1); ++p) {
+        const int32_t old_j = order[list_.second(p)];
+        const int64_t old_pair =
+            previous_list_.FindPair(std::min(old_i, old_j), std::max(old_i, old_j));
+        if (old_pair < 0 || !previous_pair_touching_[old_pair]) continue;
+        ContactHistory history = previous_pair_history_[old_pair];
+        if (old_i > old_j) {
+          history.tangential_displacement = -history.tangential_displacement;
+          history.rolling_torque = -history.rolling_torque;
+        }
+        pair_history_[p] = history;
+        pair_touching_[p] = 1;
+      }
+    }
+  }
+  for (int32_t i = 0; i < (carry_by_index ? 0 : particles_.size()); ++i) {
     for (int64_t p = list_.row_begin(i); p < list_.row_begin(i + 1); ++p) {
       const int64_t id_i = particles_.id[i];
       const int64_t id_j = particles_.id[list_.second(p)];
@@ -440,6 +479,7 @@ void DemSystem::MarkWallsOutOfReach() {
     const Wall& wall = walls_[w].geometry;
     // A drum's mantle turns but stays where it is: a distance to it keeps its bound.
     if (!wall.SurfaceInvariantUnderMotion()) continue;
+#pragma omp parallel for schedule(static)
     for (int32_t i = 0; i < n; ++i) {
       if (!particles_.is_free(i)) continue;
       const size_t slot = static_cast<size_t>(i) * wall_count + w;

@@ -296,6 +296,10 @@ class DemSystem {
   std::vector<int64_t> crossing_offsets_;
   std::vector<int64_t> crossing_pairs_;
   std::vector<uint8_t> pair_touching_;
+  // The list and pair state of the build before, for carrying histories over (Rebuild).
+  VerletList previous_list_;
+  std::vector<ContactHistory> previous_pair_history_;
+  std::vector<uint8_t> previous_pair_touching_;
   // Particle-wall contacts, dense: index i * walls + w.
   std::vector<ContactHistory> wall_history_;
   std::vector<Eigen::Vector3d> wall_force_;
