@@ -6,6 +6,11 @@ cc_library(
 )
 
 cc_library(
+    name = "thread_team",
+    hdrs = ["thread_team.h"],
+)
+
+cc_library(
     name = "status_macros",
     hdrs = ["status_macros.h"],
     deps = ["@system_libs//:absl"],

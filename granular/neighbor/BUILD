@@ -14,6 +14,7 @@ cc_library(
     deps = [
         ":periodic_box",
         "//granular/common:check",
+        "//granular/common:thread_team",
         "@system_libs//:eigen",
         "@system_libs//:openmp",
     ],

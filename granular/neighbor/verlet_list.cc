@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "granular/common/check.h"
+#include "granular/common/thread_team.h"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -210,13 +211,8 @@ void VerletList::BuildOneGrid(const std::vector<Eigen::Vector3d>& positions,
   std::vector<RowRange> ranges;
 #pragma omp parallel
   {
-#ifdef _OPENMP
-    const int threads = omp_get_num_threads();
-    const int thread = omp_get_thread_num();
-#else
-    const int threads = 1;
-    const int thread = 0;
-#endif
+    const ThreadTeamPlace place = CurrentThreadTeamPlace();
+    const int threads = place.threads, thread = place.thread;
 #pragma omp single
     ranges.resize(threads);
     const int32_t begin = static_cast<int32_t>(int64_t{n} * thread / threads);

@@ -67,21 +67,35 @@ void ExpectMatchesBruteForce(const PeriodicBox& box, const std::vector<Eigen::Ve
   if (out != nullptr) *out = list;
 }
 
-TEST(VerletListTest, MatchesBruteForceWithPeriodicImages) {
+// n spheres of radius 0.4-0.6 mm placed uniformly in a 10 x 8 x 12 mm box.
+struct RandomBed {
   PeriodicBox box;
-  box.min = Eigen::Vector3d(0, 0, 0);
-  box.max = Eigen::Vector3d(10e-3, 8e-3, 12e-3);
-  box.periodic[0] = true;
-  box.periodic[1] = true;
-  Rng rng(1);
-  const int n = 600;
-  std::vector<Eigen::Vector3d> positions(n);
-  std::vector<double> radii(n);
+  std::vector<Eigen::Vector3d> positions;
+  std::vector<double> radii;
+};
+
+RandomBed MakeRandomBed(uint64_t seed, int n, bool periodic_y) {
+  RandomBed bed;
+  bed.box.min = Eigen::Vector3d(0, 0, 0);
+  bed.box.max = Eigen::Vector3d(10e-3, 8e-3, 12e-3);
+  bed.box.periodic[0] = true;
+  bed.box.periodic[1] = periodic_y;
+  Rng rng(seed);
+  bed.positions.resize(n);
+  bed.radii.resize(n);
   for (int i = 0; i < n; ++i) {
-    positions[i] = Eigen::Vector3d(rng.Uniform(0, 10e-3), rng.Uniform(0, 8e-3),
-                                   rng.Uniform(0, 12e-3));
-    radii[i] = rng.Uniform(0.4e-3, 0.6e-3);
+    bed.positions[i] = Eigen::Vector3d(rng.Uniform(0, 10e-3), rng.Uniform(0, 8e-3),
+                                       rng.Uniform(0, 12e-3));
+    bed.radii[i] = rng.Uniform(0.4e-3, 0.6e-3);
   }
+  return bed;
+}
+
+TEST(VerletListTest, MatchesBruteForceWithPeriodicImages) {
+  const RandomBed bed = MakeRandomBed(1, 600, /*periodic_y=*/true);
+  const PeriodicBox& box = bed.box;
+  const std::vector<Eigen::Vector3d>& positions = bed.positions;
+  const std::vector<double>& radii = bed.radii;
   VerletList list;
   ExpectMatchesBruteForce(box, positions, radii, 0.1e-3, 100, &list);
   // No particle is large (above twice the median radius): one grid sized by the largest.
@@ -92,25 +106,14 @@ TEST(VerletListTest, MatchesBruteForceWithPeriodicImages) {
 
 // The rows are built by as many threads as OpenMP gives; the list must not depend on how many.
 TEST(VerletListTest, ListIsTheSameForAnyThreadCount) {
-  PeriodicBox box;
-  box.min = Eigen::Vector3d(0, 0, 0);
-  box.max = Eigen::Vector3d(10e-3, 8e-3, 12e-3);
-  box.periodic[0] = true;
-  Rng rng(2);
   const int n = 1500;
-  std::vector<Eigen::Vector3d> positions(n);
-  std::vector<double> radii(n);
-  for (int i = 0; i < n; ++i) {
-    positions[i] = Eigen::Vector3d(rng.Uniform(0, 10e-3), rng.Uniform(0, 8e-3),
-                                   rng.Uniform(0, 12e-3));
-    radii[i] = rng.Uniform(0.4e-3, 0.6e-3);
-  }
+  const RandomBed bed = MakeRandomBed(2, n, /*periodic_y=*/false);
   std::vector<uint8_t> pairable(n, 1);
   for (int i = 0; i < n; i += 7) pairable[i] = 0;  // some unpairable (glued) particles
   auto build = [&](int threads) {
     omp_set_num_threads(threads);
     VerletList list;
-    list.Build(positions, radii, pairable, box, 0.1e-3);
+    list.Build(bed.positions, bed.radii, pairable, bed.box, 0.1e-3);
     std::vector<std::array<int64_t, 4>> pairs;
     for (int i = 0; i < n; ++i) {
       for (int64_t p = list.row_begin(i); p < list.row_begin(i + 1); ++p) {

@@ -35,6 +35,7 @@ cc_library(
         "//granular/boundary:membrane",
         "//granular/boundary:wall",
         "//granular/common:check",
+        "//granular/common:thread_team",
         "//granular/contact:hooke_batch",
         "//granular/contact:hooke_contact",
         "//granular/contact:pair_parameters",

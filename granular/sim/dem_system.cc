@@ -6,6 +6,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "granular/common/check.h"
+#include "granular/common/thread_team.h"
 #include "granular/contact/rolling_resistance.h"
 #include "granular/integrate/rigid_body.h"
 
@@ -558,13 +559,8 @@ void DemSystem::ComputeForcesImpl(double closing_half_kick) {
     // block and no cache lines shared between threads but at the range ends. Which thread
     // runs a block never changes what the block computes.
     const int64_t total_work = block_work_prefix_.back();
-#ifdef _OPENMP
-    const int threads = omp_get_num_threads();
-    const int thread = omp_get_thread_num();
-#else
-    const int threads = 1;
-    const int thread = 0;
-#endif
+    const ThreadTeamPlace place = CurrentThreadTeamPlace();
+    const int threads = place.threads, thread = place.thread;
     auto range_start = [&](int t) {
       const int64_t target = total_work * t / threads;
       return static_cast<int32_t>(
