@@ -248,7 +248,7 @@ DemSystem::CollectPairHistories() const {
   absl::flat_hash_map<std::pair<int64_t, int64_t>, ContactHistory> histories;
   // Before the first build (Initialize) the list has no rows to read.
   if (pair_touching_.empty()) return histories;
-  // Sized once: a drum rebuilds every few dozen steps, and growing the map was ~1.5 % of a run.
+  // Sized once rather than grown (growing it cost ~1.5 % of a drum run when rebuilds used it).
   histories.reserve(std::count(pair_touching_.begin(), pair_touching_.end(), uint8_t{1}));
   for (int32_t i = 0; i < particles_.size(); ++i) {
     for (int64_t p = list_.row_begin(i); p < list_.row_begin(i + 1); ++p) {
