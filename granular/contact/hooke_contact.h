@@ -34,6 +34,11 @@ double UndampedCollisionTime(double effective_mass, double normal_stiffness);
 struct ContactHistory {
   Eigen::Vector3d tangential_displacement = Eigen::Vector3d::Zero();
   Eigen::Vector3d rolling_torque = Eigen::Vector3d::Zero();
+
+  // The same state seen from the contact's other body: both springs change sign.
+  ContactHistory SeenFromOtherBody() const {
+    return {-tangential_displacement, -rolling_torque};
+  }
 };
 
 struct ContactGeometry {

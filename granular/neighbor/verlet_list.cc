@@ -8,10 +8,6 @@
 #include "granular/common/check.h"
 #include "granular/common/thread_team.h"
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-
 namespace granular {
 namespace {
 

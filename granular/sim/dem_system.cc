@@ -255,12 +255,9 @@ DemSystem::CollectPairHistories() const {
       if (!pair_touching_[p]) continue;
       const int64_t id_i = particles_.id[i];
       const int64_t id_j = particles_.id[list_.second(p)];
-      ContactHistory history = pair_history_[p];
-      if (id_i > id_j) {
-        history.tangential_displacement = -history.tangential_displacement;
-        history.rolling_torque = -history.rolling_torque;
-      }
-      histories[{std::min(id_i, id_j), std::max(id_i, id_j)}] = history;
+      // Kept as seen from the smaller id.
+      histories[{std::min(id_i, id_j), std::max(id_i, id_j)}] =
+          id_i > id_j ? pair_history_[p].SeenFromOtherBody() : pair_history_[p];
     }
   }
   return histories;
@@ -428,29 +425,21 @@ void DemSystem::Rebuild(const HistoryMap* saved_histories, const RecordMap* save
         const int64_t old_pair =
             previous_list_.FindPair(std::min(old_i, old_j), std::max(old_i, old_j));
         if (old_pair < 0 || !previous_pair_touching_[old_pair]) continue;
-        ContactHistory history = previous_pair_history_[old_pair];
-        if (old_i > old_j) {
-          history.tangential_displacement = -history.tangential_displacement;
-          history.rolling_torque = -history.rolling_torque;
-        }
-        pair_history_[p] = history;
+        const ContactHistory& history = previous_pair_history_[old_pair];
+        pair_history_[p] = old_i > old_j ? history.SeenFromOtherBody() : history;
         pair_touching_[p] = 1;
       }
     }
-  }
-  for (int32_t i = 0; i < (carry_by_index ? 0 : particles_.size()); ++i) {
-    for (int64_t p = list_.row_begin(i); p < list_.row_begin(i + 1); ++p) {
-      const int64_t id_i = particles_.id[i];
-      const int64_t id_j = particles_.id[list_.second(p)];
-      const auto it = histories.find({std::min(id_i, id_j), std::max(id_i, id_j)});
-      if (it == histories.end()) continue;
-      ContactHistory history = it->second;
-      if (id_i > id_j) {
-        history.tangential_displacement = -history.tangential_displacement;
-        history.rolling_torque = -history.rolling_torque;
+  } else {
+    for (int32_t i = 0; i < n; ++i) {
+      for (int64_t p = list_.row_begin(i); p < list_.row_begin(i + 1); ++p) {
+        const int64_t id_i = particles_.id[i];
+        const int64_t id_j = particles_.id[list_.second(p)];
+        const auto it = histories.find({std::min(id_i, id_j), std::max(id_i, id_j)});
+        if (it == histories.end()) continue;
+        pair_history_[p] = id_i > id_j ? it->second.SeenFromOtherBody() : it->second;
+        pair_touching_[p] = 1;
       }
-      pair_history_[p] = history;
-      pair_touching_[p] = 1;
     }
   }
   if (has_level_set_) {

@@ -325,8 +325,7 @@ void SwapLevelSetRecords(std::vector<LevelSetContactRecord>* records) {
     record.key ^= kDirectionBit;
     record.normal = -record.normal;
     record.force = -record.force;
-    record.history.tangential_displacement = -record.history.tangential_displacement;
-    record.history.rolling_torque = -record.history.rolling_torque;
+    record.history = record.history.SeenFromOtherBody();
   }
   std::sort(records->begin(), records->end(),
             [](const LevelSetContactRecord& a, const LevelSetContactRecord& b) {
