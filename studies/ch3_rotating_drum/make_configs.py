@@ -73,7 +73,7 @@ STEADY_WINDOW_DEG = 45.0  # over the last 45 deg (past the ~30 deg tilt-up at th
 STEADY_MAX_TILT_CHANGE_DEG = 1.0     # the centre-of-mass tilt and the kinetic energy change by
 STEADY_MAX_KINETIC_ENERGY_CHANGE = 0.2  # no more than the sampling window's stationarity test allows
 MIN_SAMPLE_DEG = 60.0    # sampling window at least this much rotation ...
-ENGINE_SPEED = 3.0e6     # [particle-steps / s / core], measured (README "Cost")
+ENGINE_SPEED = 4.0e6     # [particle-steps / s / core], measured (README "Cost")
 
 
 def mean_cubed_diameter():
