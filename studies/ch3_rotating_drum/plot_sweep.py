@@ -41,15 +41,25 @@ def main(sweep):
     fig, (ax_mu, ax_creep, ax_hf, ax_ith) = plt.subplots(1, 4, figsize=(17, 4))
     speeds = members["paper_speed_deg_per_s"]
     colours = plt.cm.viridis(np.linspace(0, 0.9, max(len(speeds), 1)))
+    member_case = members["case"].astype(int)
+    mixed_cases = len(set(member_case)) > 1
+
+    def member_label(m):
+        # Where cases are mixed, the speed alone would name two members alike.
+        speed = "%g°/s" % speeds[m]
+        if not mixed_cases:
+            return speed
+        return "%s, %s" % (cases.get(member_case[m], "case %d" % member_case[m]), speed)
+
     for m, colour in enumerate(colours):
         sel = points.get("member", np.array([])) == m
         if np.any(sel):
             ax_mu.semilogx(points["inertial_number"][sel], points["friction_ratio"][sel], "o",
-                           color=colour, ms=4, label="%g°/s" % speeds[m])
+                           color=colour, ms=4, label=member_label(m))
         sel = creep.get("member", np.array([])) == m
         if np.any(sel):
             ax_creep.plot(creep["delta_theta_deg"][sel], creep["friction_ratio"][sel], "s",
-                          color=colour, ms=4, label="%g°/s" % speeds[m])
+                          color=colour, ms=4, label=member_label(m))
     i = np.logspace(-4, np.log10(0.3), 100)
     ax_mu.semilogx(i, THESIS["mu_s"] + THESIS["b"] * i, "k-", lw=1, label="thesis linear")
     ax_mu.semilogx(i, THESIS["mu_1"] + (THESIS["mu_2"] - THESIS["mu_1"]) / (1 + THESIS["i_0"] / i),
