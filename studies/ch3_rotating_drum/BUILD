@@ -48,6 +48,18 @@ sh_test(
     data = ["make_configs.py"] + glob(["configs/*.pbtxt"]),
 )
 
+# alpha_columns.py (README "Near the walls") on a box field with known column means.
+sh_test(
+    name = "alpha_columns_test",
+    size = "small",
+    srcs = ["alpha_columns_test.sh"],
+    data = [
+        "alpha_columns.py",
+        "alpha_columns_test.py",
+        "drum_tables.py",
+    ],
+)
+
 cc_test(
     name = "drum_observables_test",
     size = "small",

@@ -32,27 +32,43 @@ def column_means(x, z, alpha, z_begin, z_end):
     return means, inside
 
 
-def report(run, layers_run):
-    boxes = read_csv(run_stem(run) + ".boxes.csv")
-    layers = read_results(layers_run)
+def summarise(boxes, layers):
+    """Per band (name, z_begin, z_end): the column means, the centre and wall-column means over
+    the boxes (not over the column means), and the largest wall-column box."""
     x, z, alpha = boxes["x_over_d"], boxes["z_over_d"], boxes["alpha_deg"]
     z_surf, z_1, z_th = (layers["z_surf_diameters"], layers["z_1_diameters"],
                          layers["z_th_diameters"])
     columns = sorted(set(x))
     centre = [c for c in columns if abs(c) <= 1.0]
     walls = [columns[0], columns[-1]]
-    print("%s (layers from %s: z_surf %.1f, z_1 %.1f, z_th %.1f d)" %
-          (run, layers_run, z_surf, z_1, z_th))
+    bands = []
     for name, z_begin, z_end in [("flowing z_surf..z_1", z_surf, z_1),
                                  ("dense z_1..z_th", z_1, z_th),
                                  ("z_surf..z_th", z_surf, z_th)]:
         means, inside = column_means(x, z, alpha, z_begin, z_end)
-        print("  %-20s " % name + " ".join("%g:%.1f" % (c, means[c]) for c in columns))
+        at_centre = inside & np.isin(x, centre)
         at_walls = inside & np.isin(x, walls)
+        bands.append({
+            "name": name, "z_begin": z_begin, "z_end": z_end, "columns": means,
+            "centre": float(np.mean(alpha[at_centre])) if np.any(at_centre) else float("nan"),
+            "walls": float(np.mean(alpha[at_walls])) if np.any(at_walls) else float("nan"),
+            "largest_wall_box": float(np.max(alpha[at_walls])) if np.any(at_walls) else float("nan"),
+            "wall_columns": walls,
+        })
+    return bands
+
+
+def report(run, layers_run):
+    layers = read_results(layers_run)
+    print("%s (layers from %s: z_surf %.1f, z_1 %.1f, z_th %.1f d)" %
+          (run, layers_run, layers["z_surf_diameters"], layers["z_1_diameters"],
+           layers["z_th_diameters"]))
+    for band in summarise(read_csv(run_stem(run) + ".boxes.csv"), layers):
+        print("  %-20s " % band["name"] +
+              " ".join("%g:%.1f" % (c, m) for c, m in band["columns"].items()))
         print("  %-20s centre %.1f deg, wall columns %.1f deg (x = %g, %g d), largest wall box "
-              "%.1f deg" % ("", np.mean(alpha[inside & np.isin(x, centre)]),
-                            np.mean(alpha[at_walls]), walls[0], walls[1],
-                            np.max(alpha[at_walls]) if np.any(at_walls) else float("nan")))
+              "%.1f deg" % ("", band["centre"], band["walls"], band["wall_columns"][0],
+                            band["wall_columns"][1], band["largest_wall_box"]))
 
 
 def main(args):
