@@ -21,19 +21,19 @@ import numpy as np
 from drum_tables import read_csv, read_results, run_stem
 
 
-def column_means(x, z, alpha, z_begin, z_end):
-    """Mean α of each column over z_begin <= z <= z_end, NaN where no box has a value."""
-    columns = sorted(set(x))
+def mean_or_nan(values):
+    return float(np.mean(values)) if values.size else float("nan")
+
+
+def column_means(x, z, alpha, columns, z_begin, z_end):
+    """Mean α of each column over z_begin <= z <= z_end, NaN where no box has a value; and the
+    mask of the boxes inside the band that have one."""
     inside = (z >= z_begin) & (z <= z_end) & ~np.isnan(alpha)
-    means = {}
-    for column in columns:
-        picked = inside & (x == column)
-        means[column] = float(np.mean(alpha[picked])) if np.any(picked) else float("nan")
-    return means, inside
+    return {column: mean_or_nan(alpha[inside & (x == column)]) for column in columns}, inside
 
 
 def summarise(boxes, layers):
-    """Per band (name, z_begin, z_end): the column means, the centre and wall-column means over
+    """Per depth band: its name, the column means, the centre and wall-column means over
     the boxes (not over the column means), and the largest wall-column box."""
     x, z, alpha = boxes["x_over_d"], boxes["z_over_d"], boxes["alpha_deg"]
     z_surf, z_1, z_th = (layers["z_surf_diameters"], layers["z_1_diameters"],
@@ -45,14 +45,13 @@ def summarise(boxes, layers):
     for name, z_begin, z_end in [("flowing z_surf..z_1", z_surf, z_1),
                                  ("dense z_1..z_th", z_1, z_th),
                                  ("z_surf..z_th", z_surf, z_th)]:
-        means, inside = column_means(x, z, alpha, z_begin, z_end)
-        at_centre = inside & np.isin(x, centre)
-        at_walls = inside & np.isin(x, walls)
+        means, inside = column_means(x, z, alpha, columns, z_begin, z_end)
+        at_walls = alpha[inside & np.isin(x, walls)]
         bands.append({
-            "name": name, "z_begin": z_begin, "z_end": z_end, "columns": means,
-            "centre": float(np.mean(alpha[at_centre])) if np.any(at_centre) else float("nan"),
-            "walls": float(np.mean(alpha[at_walls])) if np.any(at_walls) else float("nan"),
-            "largest_wall_box": float(np.max(alpha[at_walls])) if np.any(at_walls) else float("nan"),
+            "name": name, "columns": means,
+            "centre": mean_or_nan(alpha[inside & np.isin(x, centre)]),
+            "walls": mean_or_nan(at_walls),
+            "largest_wall_box": float(np.max(at_walls)) if at_walls.size else float("nan"),
             "wall_columns": walls,
         })
     return bands

@@ -44,12 +44,13 @@ def main(sweep):
     member_case = members["case"].astype(int)
     mixed_cases = len(set(member_case)) > 1
 
+    def case_name(k):
+        return cases.get(k, "case %d" % k)
+
     def member_label(m):
         # Where cases are mixed, the speed alone would name two members alike.
         speed = "%g°/s" % speeds[m]
-        if not mixed_cases:
-            return speed
-        return "%s, %s" % (cases.get(member_case[m], "case %d" % member_case[m]), speed)
+        return "%s, %s" % (case_name(member_case[m]), speed) if mixed_cases else speed
 
     for m, colour in enumerate(colours):
         sel = points.get("member", np.array([])) == m
@@ -78,10 +79,10 @@ def main(sweep):
     ax_creep.set_ylabel(r"$\mu$")
     ax_creep.set_title("(a) creep: z_th < z ≤ z_3")
     ax_creep.legend(fontsize=6)
-    for k in sorted(set(members["case"].astype(int))):
+    for k in sorted(set(member_case)):
         sel = (members["case"] == k) & np.isfinite(members["h_f_diameters"])
         order = np.argsort(speeds[sel])
-        label = cases.get(k, "case %d" % k)
+        label = case_name(k)
         line, = ax_hf.semilogx(speeds[sel][order], members["h_f_diameters"][sel][order], "o-",
                                label=label + r": $z_2 - z_{surf}$")
         sel_th = (members["case"] == k) & np.isfinite(members["z_th_diameters"])
