@@ -60,6 +60,18 @@ sh_test(
     ],
 )
 
+# mu_i_cut.py (README "The narrow walled lite fields") on profiles with a known μ(I).
+sh_test(
+    name = "mu_i_cut_test",
+    size = "small",
+    srcs = ["mu_i_cut_test.sh"],
+    data = [
+        "drum_tables.py",
+        "mu_i_cut.py",
+        "mu_i_cut_test.py",
+    ],
+)
+
 cc_test(
     name = "drum_observables_test",
     size = "small",
