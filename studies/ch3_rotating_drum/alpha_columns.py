@@ -18,7 +18,7 @@ import sys
 
 import numpy as np
 
-from drum_tables import read_csv, read_results, run_stem
+from drum_tables import read_csv, read_results, run_stem, runs_and_flag
 
 
 def mean_or_nan(values):
@@ -71,17 +71,8 @@ def report(run, layers_run):
 
 
 def main(args):
-    layers_from = None
-    runs = []
-    for arg in args:
-        if arg.startswith("--layers_from="):
-            layers_from = arg.split("=", 1)[1]
-        elif arg.startswith("--"):
-            sys.exit("alpha_columns.py: unknown flag %s (allowed: --layers_from=<run.h5>)" % arg)
-        else:
-            runs.append(arg)
-    if not runs:
-        sys.exit(__doc__)
+    layers_from, runs = runs_and_flag(args, "--layers_from", "--layers_from=<run.h5>",
+                                      "alpha_columns.py", __doc__)
     for run in runs:
         report(run, layers_from or run)
 

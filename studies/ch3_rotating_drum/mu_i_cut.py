@@ -21,7 +21,7 @@ import sys
 
 import numpy as np
 
-from drum_tables import read_csv, read_results, run_stem
+from drum_tables import read_csv, read_results, run_stem, runs_and_flag
 
 DILUTE_INERTIAL_NUMBER = 0.3  # drum_observables.h kDiluteInertialNumber (§3.4)
 THESIS_I_0 = 0.279  # drum_observables.h kThesisI0 (§3.4)
@@ -91,17 +91,9 @@ def line(label, inertial, mu):
 
 
 def main(args):
-    cut = "z_th"
-    runs = []
-    for arg in args:
-        if arg.startswith("--cut="):
-            cut = parse_cut(arg.split("=", 1)[1])
-        elif arg.startswith("--"):
-            sys.exit("mu_i_cut.py: unknown flag %s (allowed: --cut=z_th|z_2|<depth>)" % arg)
-        else:
-            runs.append(arg)
-    if not runs:
-        sys.exit(__doc__)
+    cut_text, runs = runs_and_flag(args, "--cut", "--cut=z_th|z_2|<depth>", "mu_i_cut.py",
+                                   __doc__)
+    cut = parse_cut(cut_text or "z_th")
     pooled_inertial, pooled_mu = [], []
     for run in runs:
         layers = read_results(run)
