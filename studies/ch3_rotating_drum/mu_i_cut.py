@@ -13,6 +13,11 @@ the fit at z_2 instead, and a number ends it at that depth. With --cut=z_th (the
 printout repeats the run's own mu_s, mu_i_slope_b, mu_1 and mu_2. Each run is printed, then,
 for several runs, the fit over all their points (as drum_sweep pools them).
 
+Each run's line also gives I at the cut depth, interpolated in log I between the grid rows
+around it as analysis/layers InterpolateProfile does. At --cut=z_th that is the run's own I_th
+(inertial_number_at_zth); at --cut=z_2 it is I_th read where the thesis reads it when
+z_2 = z_th, "where the misalignment between χ^c and χ^f begins" (§3.4).
+
 Both fits are linear least squares, unweighted, with standard errors from the scatter
 (s² = residual sum / (n − 2)), as analysis/fit/least_squares.h: μ = μ_s + b I, and
 μ = μ_1 (1 − w) + μ_2 w with w = I / (I + I_0), I_0 = 0.279 held fixed as in the thesis.
@@ -53,6 +58,25 @@ def fit_points(profiles, layers, cut):
     keep = ((z >= layers["z_surf_diameters"]) & (z <= cut_depth(cut, layers)) &
             (inertial > 0.0) & (inertial <= DILUTE_INERTIAL_NUMBER) & np.isfinite(mu))
     return inertial[keep], mu[keep]
+
+
+def inertial_number_at(profiles, depth):
+    """I at `depth` [d̄], log-linear between the rows with a value around it; None outside them
+    or where a neighbour's I is not positive."""
+    z, inertial = profiles["z_over_d"], profiles["inertial_number"]
+    has_value = np.isfinite(inertial)
+    z, inertial = z[has_value], inertial[has_value]
+    if z.size == 0 or not z[0] <= depth <= z[-1]:
+        return None
+    upper = max(1, int(np.searchsorted(z, depth, side="left")))
+    if upper >= z.size:
+        return float(inertial[-1])
+    lower = upper - 1
+    a, b = inertial[lower], inertial[upper]
+    if not (a > 0.0 and b > 0.0):
+        return None
+    t = (depth - z[lower]) / (z[upper] - z[lower])
+    return float(np.exp(np.log(a) + t * (np.log(b) - np.log(a))))
 
 
 def least_squares(design, values):
@@ -97,9 +121,12 @@ def main(args):
     pooled_inertial, pooled_mu = [], []
     for run in runs:
         layers = read_results(run)
-        inertial, mu = fit_points(read_csv(run_stem(run) + ".profiles.csv"), layers, cut)
-        print("%s: z_surf %.1f .. %s = %.1f d" % (run, layers["z_surf_diameters"], cut,
-                                                  cut_depth(cut, layers)))
+        table = read_csv(run_stem(run) + ".profiles.csv")
+        inertial, mu = fit_points(table, layers, cut)
+        at_cut = inertial_number_at(table, cut_depth(cut, layers))
+        print("%s: z_surf %.1f .. %s = %.1f d, I there %s" % (
+            run, layers["z_surf_diameters"], cut, cut_depth(cut, layers),
+            "n/a" if at_cut is None else "%.3g" % at_cut))
         print(line("fit", inertial, mu))
         pooled_inertial.append(inertial)
         pooled_mu.append(mu)

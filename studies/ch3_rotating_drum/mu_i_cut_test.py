@@ -75,6 +75,19 @@ class FitTest(unittest.TestCase):
         self.assertAlmostEqual(fits["mu_1"][0], 0.41, places=12)
         self.assertAlmostEqual(fits["mu_2"][0], 0.76, places=12)
 
+    def test_inertial_number_at_is_exact_on_an_exponential(self):
+        # Log-linear interpolation reproduces I = 0.5 exp(−z/3) on and between the rows, also
+        # across a row without a value.
+        table = profiles()
+        table["inertial_number"][table["z_over_d"] == 12] = np.nan
+        for depth in (10.0, 10.5, 12.5, 30.0):
+            self.assertAlmostEqual(mu_i_cut.inertial_number_at(table, depth) /
+                                   (0.5 * np.exp(-depth / 3.0)), 1.0, places=12)
+        self.assertIsNone(mu_i_cut.inertial_number_at(table, 30.5))
+        self.assertIsNone(mu_i_cut.inertial_number_at(table, -0.5))
+        table["inertial_number"][table["z_over_d"] == 21] = 0.0
+        self.assertIsNone(mu_i_cut.inertial_number_at(table, 20.5))
+
     def test_too_few_points(self):
         self.assertEqual(mu_i_cut.fit_mu_i(np.array([0.1, 0.2]), np.array([0.5, 0.6])), {})
 
@@ -101,7 +114,7 @@ class CommandLineTest(unittest.TestCase):
         with tempfile.TemporaryDirectory() as directory:
             runs = [self.write_run(directory, "a"), self.write_run(directory, "b")]
             printed = self.run_main(runs + ["--cut=z_2"])
-        self.assertIn("z_surf 2.0 .. z_2 = 10.0 d", printed)
+        self.assertIn("z_surf 2.0 .. z_2 = 10.0 d, I there 0.0178", printed)  # 0.5 exp(−10/3)
         self.assertEqual(printed.count("mu_s 0.400 +- 0.000, b 0.800 +- 0.000"), 3)
         self.assertIn("pooled over 2 runs", printed)
         self.assertIn("14 points", printed)
@@ -109,7 +122,7 @@ class CommandLineTest(unittest.TestCase):
     def test_default_cut_is_z_th(self):
         with tempfile.TemporaryDirectory() as directory:
             printed = self.run_main([self.write_run(directory, "a")])
-        self.assertIn(".. z_th = 20.0 d", printed)
+        self.assertIn(".. z_th = 20.0 d, I there 0.000636", printed)  # 0.5 exp(−20/3)
         self.assertNotIn("pooled", printed)
 
     def test_bad_flags_are_refused(self):
