@@ -123,9 +123,10 @@ def main(args):
         layers = read_results(run)
         table = read_csv(run_stem(run) + ".profiles.csv")
         inertial, mu = fit_points(table, layers, cut)
-        at_cut = inertial_number_at(table, cut_depth(cut, layers))
+        depth = cut_depth(cut, layers)
+        at_cut = inertial_number_at(table, depth)
         print("%s: z_surf %.1f .. %s = %.1f d, I there %s" % (
-            run, layers["z_surf_diameters"], cut, cut_depth(cut, layers),
+            run, layers["z_surf_diameters"], cut, depth,
             "n/a" if at_cut is None else "%.3g" % at_cut))
         print(line("fit", inertial, mu))
         pooled_inertial.append(inertial)
