@@ -387,6 +387,9 @@ absl::StatusOr<LayerSummary> AnalyseLayers(const LayerProfiles& profiles,
     absl::StatusOr<double> i_th =
         InterpolateProfile(profiles.inertial_number, velocity->z_th, /*logarithmic=*/true);
     if (i_th.ok()) summary.inertial_number_at_zth = *i_th;
+    absl::StatusOr<double> i_2 =
+        InterpolateProfile(profiles.inertial_number, misalignment->z_2, /*logarithmic=*/true);
+    if (i_2.ok()) summary.inertial_number_at_z2 = *i_2;
   }
   return summary;
 }

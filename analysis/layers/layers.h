@@ -99,7 +99,10 @@ struct LayerSummary {
   std::optional<double> z_surf;                // [m]
   std::optional<double> flow_thickness;        // h_f = z_2 − z_surf [m]
   std::optional<double> inertial_number_at_z1;  // expect ≈ 0.1
-  std::optional<double> inertial_number_at_zth;  // I_th
+  std::optional<double> inertial_number_at_zth;  // I_th where the |v| exponential ends
+  // I_th where §3.4 reads it: the thesis takes z_2 = z_th, and the two part in our drums
+  // (README), so the δθ reading is kept beside the |v| one.
+  std::optional<double> inertial_number_at_z2;
 };
 
 absl::StatusOr<LayerSummary> AnalyseLayers(const LayerProfiles& profiles,

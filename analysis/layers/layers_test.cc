@@ -74,6 +74,30 @@ TEST(LayersTest, NoiselessProfilesGiveExactBreakpoints) {
   EXPECT_NEAR(*summary.flow_thickness, (kZ2 + 2.5) * kMeanDiameter, tolerance);
   EXPECT_NEAR(*summary.inertial_number_at_z1, 0.1, 1e-9);
   EXPECT_NEAR(*summary.inertial_number_at_zth, 0.1 * std::exp(-(kZ2 - kZ1) / 2.5), 1e-12);
+  EXPECT_NEAR(*summary.inertial_number_at_z2, 0.1 * std::exp(-(kZ2 - kZ1) / 2.5), 1e-12);
+}
+
+// In the walled drums the |v| exponential ends some d̄ from z_2 (README, "Where I_th is read");
+// I at z_th and at z_2 are then two readings, each exact on the exponential I profile.
+TEST(LayersTest, InertialNumberIsReadAtZthAndAtZ2WhenTheyPart) {
+  constexpr double kVelocityEnd = 22.0;  // [d̄], above z_2 = 30 d̄
+  LayerProfiles profiles = MakeProfiles(0.0, 0.0, 1);
+  for (size_t k = 0; k < profiles.speed.depth.size(); ++k) {
+    const double z = profiles.speed.depth[k] / kMeanDiameter;
+    const double v1 = 0.05;
+    double speed = v1 * (1.0 + 0.1 * (kZ1 - z));
+    if (z > kZ1) speed = v1 * std::exp(-(std::min(z, kVelocityEnd) - kZ1) / 4.0);
+    if (z > kVelocityEnd) speed *= std::exp(-(z - kVelocityEnd) / 15.0);
+    profiles.speed.value[k] = speed;
+  }
+  const LayerSummary summary = AnalyseLayers(profiles).value();
+  ASSERT_NEAR(summary.velocity.z_th, kVelocityEnd * kMeanDiameter, 1e-6 * kMeanDiameter);
+  ASSERT_NEAR(summary.misalignment.z_2, kZ2 * kMeanDiameter, 1e-6 * kMeanDiameter);
+  // Breakpoints exact to 1e-6 d̄ move I = 0.1 exp(−(z − z_1)/2.5 d̄) by a relative 4e-7.
+  const double at_zth = 0.1 * std::exp(-(kVelocityEnd - kZ1) / 2.5);
+  const double at_z2 = 0.1 * std::exp(-(kZ2 - kZ1) / 2.5);
+  EXPECT_NEAR(*summary.inertial_number_at_zth, at_zth, 1e-6 * at_zth);
+  EXPECT_NEAR(*summary.inertial_number_at_z2, at_z2, 1e-6 * at_z2);
 }
 
 // With 1° noise on δθ (typical across-width variation in Fig. 3.3) and 3 % on |v|, the

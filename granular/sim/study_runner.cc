@@ -343,11 +343,18 @@ absl::StatusOr<RunRecord> RunStudy(const proto::Study& study, const RunOptions& 
   record.particle_steps = (record.steps - first_step) * system.particles().size();
   if (!options.quiet) {
     if (terminal) std::fprintf(stderr, "\n");
+    // A resumed run's wall time and particle-steps cover only this piece; name its first step so
+    // the line is not read as the whole run's cost.
+    const std::string resumed =
+        first_step > 0 ? absl::StrFormat(" (resumed at step %lld: %lld steps in this piece)",
+                                         static_cast<long long>(first_step),
+                                         static_cast<long long>(record.steps - first_step))
+                       : std::string();
     std::fprintf(stderr,
-                 "%s: %lld steps (t = %.4f s) of %d particles in %.1f s: %.3g particle-steps/s, "
+                 "%s: %lld steps%s (t = %.4f s) of %d particles in %.1f s: %.3g particle-steps/s, "
                  "%lld neighbour-list builds\n",
-                 study.name().c_str(), static_cast<long long>(record.steps), system.time(),
-                 system.particles().size(), record.wall_seconds,
+                 study.name().c_str(), static_cast<long long>(record.steps), resumed.c_str(),
+                 system.time(), system.particles().size(), record.wall_seconds,
                  record.particle_steps / std::max(record.wall_seconds, 1e-9),
                  static_cast<long long>(system.rebuild_count()));
   }

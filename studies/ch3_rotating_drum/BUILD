@@ -79,6 +79,7 @@ cc_test(
     data = ["configs/drum_periodic_w33.69_ci.pbtxt"],
     deps = [
         ":drum_observables",
+        "//analysis/coarse_grain",
         "//granular/common:constants",
         "//granular/io:snapshot",
         "//granular/sim:study_config",

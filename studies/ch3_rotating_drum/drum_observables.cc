@@ -77,6 +77,16 @@ void AddDepthRangeMean(const std::vector<WidthAverage>& profile, double z_begin,
 
 }  // namespace
 
+void AddCreepLayerMeans(const std::vector<WidthAverage>& friction_ratio,
+                        const std::vector<WidthAverage>& volume_fraction, double z_th, double d,
+                        std::map<std::string, double>* scalars) {
+  // A fixed depth below z_th rather than down to z_3, which lies above z_th in the narrow drum.
+  const double begin = std::nextafter(z_th, std::numeric_limits<double>::infinity());
+  const double end = z_th + kCreepReadingDepthDiameters * d;
+  AddDepthRangeMean(friction_ratio, begin, end, "creep_friction_ratio", scalars);
+  AddDepthRangeMean(volume_fraction, begin, end, "creep_volume_fraction", scalars);
+}
+
 absl::Status AddWholeSurface(const std::vector<const Snapshot*>& frames,
                              analysis::DrumSurfaceOptions options, double drum_radius,
                              double angle_deg, double height_at_axis, double d,
@@ -478,6 +488,11 @@ absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const Run
       // I_th spans decades across flows (thesis: 1e-3 to 1e-2); compared in decades.
       s["log10_inertial_number_at_zth"] = std::log10(*layers->inertial_number_at_zth);
     }
+    if (layers->inertial_number_at_z2.has_value()) {
+      s["inertial_number_at_z2"] = *layers->inertial_number_at_z2;
+      s["log10_inertial_number_at_z2"] = std::log10(*layers->inertial_number_at_z2);
+    }
+    AddCreepLayerMeans(friction, fraction, layers->velocity.z_th, d, &s);
   }
 
   // 7. μ(I) over the collisional and dense layers.

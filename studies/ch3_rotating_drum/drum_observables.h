@@ -37,7 +37,8 @@
 //     and the 3D axes of the time-averaged tensors.
 //  6. Layers (analysis/layers: AnalyseLayers) on the profiles below z_surf (φ = ½ max φ):
 //     z_surf, z_1, z_2, z_3, δθ plateau, z_th, λ (the |v| fit starts at z_surf, not z_1),
-//     h_f, I(z_1), I_th.
+//     h_f, I(z_1), I_th (at z_th, and at z_2 where §3.4 reads it), and the mean μ and φ over
+//     z_th < z <= z_th + kCreepReadingDepthDiameters d̄.
 //  7. μ(I) (analysis/fit:model_fits) on the width-averaged points with z_surf <= z <= z_th and
 //     0 < I <= kDiluteInertialNumber (the thesis's dilute-gas limit): linear μ_s + bI and
 //     non-linear with I_0 = 0.279 fixed.
@@ -49,6 +50,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "analysis/coarse_grain/coarse_grain.h"
 #include "analysis/repose/drum_surface.h"
 #include "granular/io/snapshot.h"
 #include "granular/sim/study_runner.h"
@@ -60,6 +62,8 @@ inline constexpr double kMaxAngleDriftDeg = 1.0;
 inline constexpr double kMaxKineticEnergyDrift = 0.2;
 inline constexpr double kDiluteInertialNumber = 0.3;  // §3.4: above it, no μ(I)
 inline constexpr double kThesisI0 = 0.279;            // Fig. 3.5(a), held fixed
+// Depth below z_th over which creep_friction_ratio and creep_volume_fraction average.
+inline constexpr double kCreepReadingDepthDiameters = 10.0;
 // The half-filled bed's surface meets the mantle near |h| = R cos θ_d ≈ 0.89 R (θ_d ≈ 27°); the
 // profile stops short of it so that no column reaches the glued layer.
 inline constexpr double kSurfaceProfileReach = 0.8;
@@ -82,6 +86,14 @@ struct DrumAnalysis {
 void AddMuIFitScalars(const std::vector<double>& inertial_number,
                       const std::vector<double>& friction_ratio,
                       std::map<std::string, double>* scalars);
+
+// Step 6's creep-layer reading (§3.4: there μ follows δθ, and φ(I) fails where the walls are
+// close): the means of the width-averaged μ and φ over z_th < z <= z_th +
+// kCreepReadingDepthDiameters · d (depths [m]) as creep_friction_ratio and creep_volume_fraction;
+// a scalar is left out when no depth in the range has a value.
+void AddCreepLayerMeans(const std::vector<analysis::WidthAverage>& friction_ratio,
+                        const std::vector<analysis::WidthAverage>& volume_fraction, double z_th,
+                        double d, std::map<std::string, double>* scalars);
 
 // Step 2's whole surface (Fig. C.4), exposed for its test: per frame the surface columns over
 // |h| <= kSurfaceProfileReach · drum_radius and a line per end segment; adds

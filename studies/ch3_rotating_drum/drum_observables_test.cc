@@ -5,10 +5,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <string>
 #include <vector>
 
 #include "absl/status/status.h"
+#include "analysis/coarse_grain/coarse_grain.h"
 #include "granular/common/constants.h"
 #include "granular/sim/study_config.h"
 #include "gtest/gtest.h"
@@ -137,6 +139,33 @@ TEST(DrumObservablesTest, WholeSurfaceReadsEndAnglesAndTheSShape) {
   EXPECT_NEAR(mirrored_out.scalars.at("surface_angle_upper_end_deg"), -12.0, 1e-9);
   EXPECT_NEAR(mirrored_out.scalars.at("surface_angle_lower_end_deg"), -20.0, 1e-9);
   EXPECT_NEAR(mirrored_out.scalars.at("surface_s_shape_deg"), 14.0, 1e-9);
+}
+
+// The creep-layer means take the rows strictly below z_th down to z_th + 10 d̄ inclusive, and skip
+// rows without a value: on the §3.3 grid (step d̄) with z_th on row 12, rows 13 to 22. d̄ is a
+// power of two here so that the grid depths and z_th + 10 d̄ are exact and both ends are tested.
+TEST(DrumObservablesTest, CreepLayerMeansSpanTenDiametersBelowZth) {
+  constexpr double d = 0x1p-10;  // [m], ≈ 0.98 mm
+  constexpr double z_th_diameters = 12.0;
+  std::vector<analysis::WidthAverage> friction, fraction;
+  for (int k = 0; k <= 40; ++k) {
+    analysis::WidthAverage mu, phi;
+    mu.z = phi.z = k * d;
+    mu.mean = 0.01 * k;  // linear: the mean is the value at the range's middle
+    if (k != 15) phi.mean = 0.5 + 0.001 * k;
+    friction.push_back(mu);
+    fraction.push_back(phi);
+  }
+  std::map<std::string, double> scalars;
+  AddCreepLayerMeans(friction, fraction, z_th_diameters * d, d, &scalars);
+  // Rows 13..22: mean 17.5; φ without row 15: (Σ13..22 − 15)/9.
+  EXPECT_NEAR(scalars.at("creep_friction_ratio"), 0.175, 1e-12);
+  EXPECT_NEAR(scalars.at("creep_volume_fraction"), 0.5 + 0.001 * (175.0 - 15.0) / 9.0, 1e-12);
+
+  std::map<std::string, double> beyond;
+  AddCreepLayerMeans(friction, fraction, 45.0 * d, d, &beyond);
+  EXPECT_EQ(beyond.count("creep_friction_ratio"), 0u);
+  EXPECT_EQ(beyond.count("creep_volume_fraction"), 0u);
 }
 
 }  // namespace

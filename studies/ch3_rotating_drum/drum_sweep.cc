@@ -158,14 +158,15 @@ absl::StatusOr<DrumSweepAnalysis> AnalyseDrumSweep(const std::vector<DrumSweepMe
   analysis::Table members_table(
       {"member", "case", "paper_speed_deg_per_s", "drum_speed_deg_per_s", "froude_number",
        "surface_angle_deg", "z_surf_diameters", "z_2_diameters", "z_th_diameters",
-       "z_3_diameters", "h_f_diameters", "inertial_number_at_zth", "delta_theta_plateau_deg",
+       "z_3_diameters", "h_f_diameters", "inertial_number_at_zth", "inertial_number_at_z2",
+       "delta_theta_plateau_deg",
        "stationary", "mu_i_points", "creep_points"});
   analysis::Table mu_i_table({"member", "z_over_d", "inertial_number", "friction_ratio"});
   analysis::Table creep_table({"member", "z_over_d", "delta_theta_deg", "friction_ratio"});
   std::vector<double> pooled_i, pooled_mu, creep_delta_theta, creep_mu;
-  // Per case: (log10 thesis speed, value) for h_f, z_th and log10 I_th.
+  // Per case: (log10 thesis speed, value) for h_f, z_th and log10 I_th (at z_th and at z_2).
   std::map<std::string, std::vector<std::pair<double, double>>> h_f_by_case, z_th_by_case,
-      i_th_by_case;
+      i_th_by_case, i_z2_by_case;
   std::map<std::string, int> index_of_case;
   int layered = 0;
   for (size_t m = 0; m < members.size(); ++m) {
@@ -198,11 +199,15 @@ absl::StatusOr<DrumSweepAnalysis> AnalyseDrumSweep(const std::vector<DrumSweepMe
     const double speed = *Scalar(member, "paper_speed_deg_per_s");
     const std::optional<double> h_f = Scalar(member, "h_f_diameters");
     const std::optional<double> i_th = Scalar(member, "inertial_number_at_zth");
+    const std::optional<double> i_z2 = Scalar(member, "inertial_number_at_z2");
     if (layers && speed > 0.0) {
       if (h_f.has_value()) h_f_by_case[member.case_label].push_back({std::log10(speed), *h_f});
       if (z_th.has_value()) z_th_by_case[member.case_label].push_back({std::log10(speed), *z_th});
       if (i_th.has_value() && *i_th > 0.0) {
         i_th_by_case[member.case_label].push_back({std::log10(speed), std::log10(*i_th)});
+      }
+      if (i_z2.has_value() && *i_z2 > 0.0) {
+        i_z2_by_case[member.case_label].push_back({std::log10(speed), std::log10(*i_z2)});
       }
     }
     const int case_index =
@@ -210,7 +215,7 @@ absl::StatusOr<DrumSweepAnalysis> AnalyseDrumSweep(const std::vector<DrumSweepMe
             .first->second;
     members_table.AddRow({static_cast<double>(m), static_cast<double>(case_index), speed, Scalar(member, "drum_speed_deg_per_s"),
                           Scalar(member, "froude_number"), Scalar(member, "surface_angle_deg"),
-                          z_surf, Scalar(member, "z_2_diameters"), z_th, z_3, h_f, i_th,
+                          z_surf, Scalar(member, "z_2_diameters"), z_th, z_3, h_f, i_th, i_z2,
                           Scalar(member, "delta_theta_plateau_deg"), Scalar(member, "stationary"),
                           static_cast<double>(mu_i_points), static_cast<double>(creep_points)});
   }
@@ -243,7 +248,8 @@ absl::StatusOr<DrumSweepAnalysis> AnalyseDrumSweep(const std::vector<DrumSweepMe
          {std::pair<const decltype(h_f_by_case)*, const char*>{&h_f_by_case,
                                                               "h_f_diameters_per_speed_decade"},
           {&z_th_by_case, "z_th_diameters_per_speed_decade"},
-          {&i_th_by_case, "log10_i_th_per_speed_decade"}}) {
+          {&i_th_by_case, "log10_i_th_per_speed_decade"},
+          {&i_z2_by_case, "log10_i_z2_per_speed_decade"}}) {
       std::vector<double> x, y;
       const auto it = by_case->find(label);
       if (it == by_case->end()) continue;

@@ -18,6 +18,8 @@
 //    and log10 I_th as straight lines in log10 of the thesis speed (Figs. 3.5(b)-(c); the thesis:
 //    h_f and I_th rise with ω). z_th is there because h_f = z_2 − z_surf inherits the noise of
 //    z_2 from the δθ profile, while z_th (= z_2 in the thesis) comes from the smooth |v| profile.
+//    I_th is fitted as read at z_th and as read at z_2 (members without inertial_number_at_z2,
+//    analysed before it existed, give no point to the second).
 // A member without layers (layers_found = 0) or without z_surf / z_th / z_3 contributes no
 // points of the kind that needs them and is still listed.
 #ifndef STUDIES_CH3_ROTATING_DRUM_DRUM_SWEEP_H_
@@ -49,7 +51,7 @@ struct DrumSweepMember {
 struct DrumSweepAnalysis {
   std::map<std::string, double> scalars;
   // One row per member (in the order given): its case index (cases numbered in order of first
-  // appearance, as case_labels), speed, layer depths, h_f, I_th, θ_d.
+  // appearance, as case_labels), speed, layer depths, h_f, I_th (at z_th and at z_2), θ_d.
   std::string members_csv;
   std::vector<std::string> case_labels;  // case_labels[k] is case k
   std::string mu_i_points_csv;   // the pooled μ(I) points (member index, z, I, μ)

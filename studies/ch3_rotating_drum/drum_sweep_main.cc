@@ -77,6 +77,8 @@ void PrintComparison(const DrumSweepAnalysis& sweep) {
                 absl::StrCat("case", k, "_z_th_diameters_per_speed_decade"), "d");
     print_slope(absl::StrCat("log10 I_th, ", label), "rises with speed",
                 absl::StrCat("case", k, "_log10_i_th_per_speed_decade"), "decades");
+    print_slope(absl::StrCat("log10 I at z_2, ", label), "rises with speed",
+                absl::StrCat("case", k, "_log10_i_z2_per_speed_decade"), "decades");
   }
 }
 

@@ -24,7 +24,8 @@ DrumSweepMember SyntheticMember(const std::string& label, double speed, double z
   m.scalars = {{"paper_speed_deg_per_s", speed}, {"layers_found", 1.0},
                {"z_surf_diameters", z_surf},     {"z_th_diameters", z_th},
                {"z_3_diameters", z_3},           {"h_f_diameters", h_f},
-               {"inertial_number_at_zth", 0.2 * std::exp(-z_th / 3.0)}};
+               {"inertial_number_at_zth", 0.2 * std::exp(-z_th / 3.0)},
+               {"inertial_number_at_z2", 0.2 * std::exp(-(z_surf + h_f) / 3.0)}};
   for (int k = -2; k <= 30; ++k) {
     DrumProfileRow row;
     row.z_over_d = k;
@@ -77,6 +78,13 @@ TEST(DrumSweepTest, PooledFitsRecoverTheLawsOfEveryMember) {
   EXPECT_GT(s.at("case0_z_th_diameters_per_speed_decade"), 0.0);
   // log10 I_th = log10 0.2 − z_th / (3 ln 10): falls with speed here (deeper z_th).
   EXPECT_LT(s.at("case0_log10_i_th_per_speed_decade"), 0.0);
+  // Read at z_2 = z_surf + h_f (7, 9, 13 d̄): log10 I = log10 0.2 − z / (3 ln 10), so its slope
+  // against log10 speed is the depths' slope over −3 ln 10.
+  const std::vector<double> z_2 = {7.0, 9.0, 13.0};
+  double mz = (z_2[0] + z_2[1] + z_2[2]) / 3, sxz = 0;
+  for (int k = 0; k < 3; ++k) sxz += (x[k] - mx) * (z_2[k] - mz);
+  EXPECT_NEAR(s.at("case0_log10_i_z2_per_speed_decade"), sxz / sxx / (-3.0 * std::log(10.0)),
+              1e-10);
   ASSERT_EQ(sweep->case_labels.size(), 1u);
   EXPECT_EQ(sweep->case_labels[0], "drum_periodic_ci");
   absl::StatusOr<analysis::Table> table = analysis::Table::FromCsv(sweep->members_csv, "members");

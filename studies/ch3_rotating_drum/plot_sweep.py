@@ -7,7 +7,8 @@ Reads <prefix>.members.csv, .mu_i_points.csv and .creep_points.csv and the poole
 .h5's /results and the case names in its /metadata (h5py); writes <prefix>.fig3_5.png with
 (a) mu(I) of every member with the pooled and the thesis fits, mu against delta-theta in the
 creep layers, (b) h_f = z_2 - z_surf (and z_th - z_surf: the thesis has z_2 = z_th, and z_th comes from the
-smoother |v| profile) and (c) I_th against the thesis speed, one line per case.
+smoother |v| profile) and (c) I_th against the thesis speed, one line per case, read at z_th
+and (dashed) at z_2, where the thesis reads it.
 """
 import sys
 
@@ -92,8 +93,14 @@ def main(sweep):
                        "s--", color=line.get_color(), label=label + r": $z_{th} - z_{surf}$")
         sel = (members["case"] == k) & np.isfinite(members["inertial_number_at_zth"])
         order = np.argsort(speeds[sel])
-        ax_ith.loglog(speeds[sel][order], members["inertial_number_at_zth"][sel][order], "o-",
-                      label=label)
+        line, = ax_ith.loglog(speeds[sel][order], members["inertial_number_at_zth"][sel][order],
+                              "o-", label=label + r": at $z_{th}$")
+        # Sweeps written before drum_sweep listed I at z_2 have no such column.
+        if "inertial_number_at_z2" in members:
+            sel = (members["case"] == k) & np.isfinite(members["inertial_number_at_z2"])
+            order = np.argsort(speeds[sel])
+            ax_ith.loglog(speeds[sel][order], members["inertial_number_at_z2"][sel][order], "s--",
+                          color=line.get_color(), label=label + r": at $z_2$")
     ax_hf.set_xlabel(r"thesis $\omega$ [°/s]")
     ax_hf.set_ylabel(r"$h_f/\bar d$")
     ax_hf.set_title("(b)")
