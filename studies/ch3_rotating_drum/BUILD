@@ -60,6 +60,17 @@ sh_test(
     ],
 )
 
+# wall_traction.py (README "Wall friction 0.8") on wall contacts with known force ratios.
+sh_test(
+    name = "wall_traction_test",
+    size = "small",
+    srcs = ["wall_traction_test.sh"],
+    data = [
+        "wall_traction.py",
+        "wall_traction_test.py",
+    ],
+)
+
 # mu_i_cut.py (README "The narrow walled lite fields") on profiles with a known μ(I).
 sh_test(
     name = "mu_i_cut_test",

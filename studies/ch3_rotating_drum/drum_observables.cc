@@ -81,8 +81,12 @@ void AddCreepLayerMeans(const std::vector<WidthAverage>& friction_ratio,
                         const std::vector<WidthAverage>& volume_fraction, double z_th, double d,
                         std::map<std::string, double>* scalars) {
   // A fixed depth below z_th rather than down to z_3, which lies above z_th in the narrow drum.
-  const double begin = std::nextafter(z_th, std::numeric_limits<double>::infinity());
-  const double end = z_th + kCreepReadingDepthDiameters * d;
+  // z_th often falls on a grid row (the |v| fit's breakpoints are grid depths), and the grid's
+  // depths k·d̄ carry rounding: a margin far below the grid step keeps rounding from deciding
+  // whether the row at z_th or at z_th + 10 d̄ counts.
+  const double margin = 1e-6 * d;
+  const double begin = z_th + margin;
+  const double end = z_th + kCreepReadingDepthDiameters * d + margin;
   AddDepthRangeMean(friction_ratio, begin, end, "creep_friction_ratio", scalars);
   AddDepthRangeMean(volume_fraction, begin, end, "creep_volume_fraction", scalars);
 }

@@ -142,30 +142,38 @@ TEST(DrumObservablesTest, WholeSurfaceReadsEndAnglesAndTheSShape) {
 }
 
 // The creep-layer means take the rows strictly below z_th down to z_th + 10 d̄ inclusive, and skip
-// rows without a value: on the §3.3 grid (step d̄) with z_th on row 12, rows 13 to 22. d̄ is a
-// power of two here so that the grid depths and z_th + 10 d̄ are exact and both ends are tested.
+// rows without a value: on the §3.3 grid (step d̄) with z_th on row 12, rows 13 to 22. With
+// d̄ = 1.125 mm the depths k·d̄ and z_th + 10 d̄ carry rounding (the runs write 28.000000000000004
+// for row 28), which must not move a row in or out; with a power of two they are exact.
 TEST(DrumObservablesTest, CreepLayerMeansSpanTenDiametersBelowZth) {
-  constexpr double d = 0x1p-10;  // [m], ≈ 0.98 mm
-  constexpr double z_th_diameters = 12.0;
-  std::vector<analysis::WidthAverage> friction, fraction;
-  for (int k = 0; k <= 40; ++k) {
-    analysis::WidthAverage mu, phi;
-    mu.z = phi.z = k * d;
-    mu.mean = 0.01 * k;  // linear: the mean is the value at the range's middle
-    if (k != 15) phi.mean = 0.5 + 0.001 * k;
-    friction.push_back(mu);
-    fraction.push_back(phi);
+  for (const double d : {1.125e-3, 0x1p-10}) {
+    SCOPED_TRACE(d);
+    std::vector<analysis::WidthAverage> friction, fraction;
+    for (int k = 0; k <= 40; ++k) {
+      analysis::WidthAverage mu, phi;
+      mu.z = phi.z = k * d;
+      mu.mean = 0.01 * k;  // linear: the mean is the value at the range's middle
+      if (k != 15) phi.mean = 0.5 + 0.001 * k;
+      friction.push_back(mu);
+      fraction.push_back(phi);
+    }
+    for (const double z_th_rows : {12.0, 18.0}) {
+      SCOPED_TRACE(z_th_rows);
+      std::map<std::string, double> scalars;
+      AddCreepLayerMeans(friction, fraction, z_th_rows * d, d, &scalars);
+      // Rows z_th + 1 .. z_th + 10: mean z_th + 5.5; φ without row 15 when it is in range.
+      EXPECT_NEAR(scalars.at("creep_friction_ratio"), 0.01 * (z_th_rows + 5.5), 1e-12);
+      const double rows_sum = 10.0 * (z_th_rows + 5.5);
+      const bool skips_15 = z_th_rows < 15.0;
+      EXPECT_NEAR(scalars.at("creep_volume_fraction"),
+                  skips_15 ? 0.5 + 0.001 * (rows_sum - 15.0) / 9.0 : 0.5 + 0.001 * rows_sum / 10.0,
+                  1e-12);
+    }
+    std::map<std::string, double> beyond;
+    AddCreepLayerMeans(friction, fraction, 45.0 * d, d, &beyond);
+    EXPECT_EQ(beyond.count("creep_friction_ratio"), 0u);
+    EXPECT_EQ(beyond.count("creep_volume_fraction"), 0u);
   }
-  std::map<std::string, double> scalars;
-  AddCreepLayerMeans(friction, fraction, z_th_diameters * d, d, &scalars);
-  // Rows 13..22: mean 17.5; φ without row 15: (Σ13..22 − 15)/9.
-  EXPECT_NEAR(scalars.at("creep_friction_ratio"), 0.175, 1e-12);
-  EXPECT_NEAR(scalars.at("creep_volume_fraction"), 0.5 + 0.001 * (175.0 - 15.0) / 9.0, 1e-12);
-
-  std::map<std::string, double> beyond;
-  AddCreepLayerMeans(friction, fraction, 45.0 * d, d, &beyond);
-  EXPECT_EQ(beyond.count("creep_friction_ratio"), 0u);
-  EXPECT_EQ(beyond.count("creep_volume_fraction"), 0u);
 }
 
 }  // namespace
