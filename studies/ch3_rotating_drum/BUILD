@@ -66,6 +66,7 @@ sh_test(
     size = "small",
     srcs = ["wall_traction_test.sh"],
     data = [
+        "drum_tables.py",
         "wall_traction.py",
         "wall_traction_test.py",
     ],

@@ -12,6 +12,11 @@ def run_stem(run):
     return run[:-3] if run.endswith(".h5") else run
 
 
+def text(value):
+    """An HDF5 string attribute or dataset value as str (h5py gives bytes or str)."""
+    return value.decode() if isinstance(value, bytes) else str(value)
+
+
 def read_csv(path):
     """A table's columns as float arrays; empty cells and "-" (not measured) read as NaN."""
     with open(path) as table:

@@ -18,13 +18,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from drum_tables import read_csv, run_stem
+from drum_tables import read_csv, run_stem, text
 
 THESIS = {"mu_s": 0.4148, "b": 0.8628, "mu_1": 0.4089, "mu_2": 0.7643, "i_0": 0.279}
-
-
-def text(value):
-    return value.decode() if isinstance(value, bytes) else str(value)
 
 
 def main(sweep):

@@ -25,12 +25,10 @@ import sys
 import h5py
 import numpy as np
 
+from drum_tables import text
+
 SLIDING = 0.99  # |f_t| at >= 99 % of the Coulomb limit counts as sliding
 MANTLE_SHARE = 0.9
-
-
-def text(value):
-    return value.decode() if isinstance(value, bytes) else str(value)
 
 
 def wall_names(config):
@@ -77,14 +75,15 @@ def frame_ratios(frame, front_index, d):
 
     ids = particles["ids"][...]
     order = np.argsort(ids)
+    sorted_ids = ids[order]
     fixed = particles["is_fixed"][...].astype(bool)[order]
     position = particles["positions"][...][order]
     radial = np.hypot(position[:, 1], position[:, 2])
     outermost = radial[fixed].max() if fixed.any() else 0.0
     rear_bead = fixed & (position[:, 0] < d) & (radial < MANTLE_SHARE * outermost)
     pair = (wall < 0) & loaded
-    first = np.searchsorted(ids[order], contacts["first_ids"][...])
-    second = np.searchsorted(ids[order], np.where(pair, contacts["second_ids"][...], ids.min()))
+    first = np.searchsorted(sorted_ids, contacts["first_ids"][...])
+    second = np.searchsorted(sorted_ids, np.where(pair, contacts["second_ids"][...], sorted_ids[0]))
     first, second = np.clip(first, 0, ids.size - 1), np.clip(second, 0, ids.size - 1)
     one_glued = fixed[first] ^ fixed[second]
     glued_side = np.where(fixed[first], first, second)
