@@ -56,6 +56,11 @@ void AddSlope(const std::vector<double>& x, const std::vector<double>& y, const 
   (*scalars)[name + "_error"] = line->standard_errors(1);
 }
 
+// The layer depths are grid depths k·d̄ computed in metres and divided by d̄, and the CSV's
+// depths went through text: the same row can differ from a layer depth in the last bits. A
+// margin far below the grid step keeps that rounding from moving a row across a layer boundary.
+constexpr double kDepthMarginDiameters = 1e-6;
+
 }  // namespace
 
 std::string DrumSweepCaseLabel(const std::string& stem) {
@@ -180,7 +185,8 @@ absl::StatusOr<DrumSweepAnalysis> AnalyseDrumSweep(const std::vector<DrumSweepMe
     for (const DrumProfileRow& row : member.profile) {
       if (!layers || !row.friction_ratio.has_value()) continue;
       const double z = row.z_over_d;
-      if (z_surf.has_value() && z_th.has_value() && z >= *z_surf && z <= *z_th &&
+      if (z_surf.has_value() && z_th.has_value() && z >= *z_surf - kDepthMarginDiameters &&
+          z <= *z_th + kDepthMarginDiameters &&
           row.inertial_number.has_value() && *row.inertial_number > 0.0 &&
           *row.inertial_number <= kDiluteInertialNumber) {
         pooled_i.push_back(*row.inertial_number);
@@ -188,7 +194,8 @@ absl::StatusOr<DrumSweepAnalysis> AnalyseDrumSweep(const std::vector<DrumSweepMe
         mu_i_table.AddRow({static_cast<double>(m), z, row.inertial_number, row.friction_ratio});
         ++mu_i_points;
       }
-      if (z_th.has_value() && z_3.has_value() && z > *z_th && z <= *z_3 &&
+      if (z_th.has_value() && z_3.has_value() && z > *z_th + kDepthMarginDiameters &&
+          z <= *z_3 + kDepthMarginDiameters &&
           row.delta_theta_deg.has_value()) {
         creep_delta_theta.push_back(*row.delta_theta_deg);
         creep_mu.push_back(*row.friction_ratio);

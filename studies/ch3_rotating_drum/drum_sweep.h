@@ -14,6 +14,8 @@
 //    has a one-to-one relation with δθ instead of I ... μ is inversely proportional to δθ");
 //    a straight line μ = a + c δθ and the correlation coefficient summarise the relation (the
 //    thesis gives no fitted values).
+//  * Both ranges' ends are compared with a margin of 10⁻⁶ d̄, so a row a few ulps off a layer
+//    depth (rounding through metres and text) stays on its side of the boundary.
 //  * Against speed, per case (the member's config stem without its `_w<speed>` part): h_f, z_th
 //    and log10 I_th as straight lines in log10 of the thesis speed (Figs. 3.5(b)-(c); the thesis:
 //    h_f and I_th rise with ω). z_th is there because h_f = z_2 − z_surf inherits the noise of

@@ -92,6 +92,21 @@ TEST(DrumSweepTest, PooledFitsRecoverTheLawsOfEveryMember) {
   EXPECT_EQ(table->row_count(), 3u);
 }
 
+TEST(DrumSweepTest, RoundingInTheGridDepthsMovesNoRowAcrossALayer) {
+  // z_surf = 1, z_th = 8 and z_3 = 24 are grid depths; a row read back from text can sit a
+  // few ulps off them either way. Exact rows give 8 μ(I) points (z = 1 ... 8) and 16 creep
+  // points (z = 9 ... 24); nudged rows must give the same.
+  for (const double nudge : {+1e-12, -1e-12}) {
+    DrumSweepMember m = SyntheticMember("drum_periodic_w05.73_ci", 5.73, 8.0, 6.0, 0.41, 0.86, 0.6,
+                                        -0.01);
+    for (DrumProfileRow& row : m.profile) row.z_over_d += nudge;
+    absl::StatusOr<DrumSweepAnalysis> sweep = AnalyseDrumSweep({m});
+    ASSERT_TRUE(sweep.ok()) << sweep.status();
+    EXPECT_EQ(sweep->scalars.at("mu_i_points"), 8.0) << "nudge " << nudge;
+    EXPECT_EQ(sweep->scalars.at("creep_points"), 16.0) << "nudge " << nudge;
+  }
+}
+
 TEST(DrumSweepTest, MembersWithoutLayersAreListedButGiveNoPoints) {
   DrumSweepMember flat = SyntheticMember("drum_w10_mu0.4_w02.59_ci", 2.59, 8.0, 6.0, 0.4, 1, 0.6, 0);
   flat.scalars["layers_found"] = 0.0;
