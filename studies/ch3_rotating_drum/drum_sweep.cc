@@ -56,6 +56,72 @@ void AddSlope(const std::vector<double>& x, const std::vector<double>& y, const 
   (*scalars)[name + "_error"] = line->standard_errors(1);
 }
 
+// A field quantity of one member; the log10_ ones from the plain inertial numbers when positive.
+std::optional<double> FieldQuantity(const DrumSweepMember& member,
+                                    const std::optional<double>& creep_slope,
+                                    const std::string& name) {
+  if (name == "creep_mu_per_delta_theta_deg") return creep_slope;
+  const std::string log_prefix = "log10_";
+  if (name.rfind(log_prefix, 0) == 0) {
+    const std::optional<double> value = Scalar(member, name.substr(log_prefix.size()));
+    if (!value.has_value() || !(*value > 0.0)) return std::nullopt;
+    return std::log10(*value);
+  }
+  return Scalar(member, name);
+}
+
+// Mean and sample standard deviation of each field quantity over each field's members, and
+// the fields table.
+void AddFieldSpreads(const std::vector<DrumSweepMember>& members,
+                     const std::vector<std::optional<double>>& creep_slopes,
+                     DrumSweepAnalysis* out) {
+  std::vector<std::string> columns = {"field", "case", "paper_speed_deg_per_s", "members"};
+  for (const char* name : kDrumSweepFieldQuantities) {
+    for (const char* suffix : {"_members", "_mean", "_sd"}) columns.push_back(absl::StrCat(name, suffix));
+  }
+  analysis::Table table(columns);
+  std::map<std::string, int> index_of_case;
+  for (size_t f = 0; f < out->fields.size(); ++f) {
+    DrumSweepField& field = out->fields[f];
+    const int case_index =
+        index_of_case.emplace(field.case_label, static_cast<int>(index_of_case.size()))
+            .first->second;
+    std::vector<std::optional<double>> row = {static_cast<double>(f),
+                                              static_cast<double>(case_index),
+                                              field.paper_speed_deg_per_s,
+                                              static_cast<double>(field.members.size())};
+    for (const char* name : kDrumSweepFieldQuantities) {
+      std::vector<double> values;
+      for (int m : field.members) {
+        if (const std::optional<double> v = FieldQuantity(members[m], creep_slopes[m], name);
+            v.has_value()) {
+          values.push_back(*v);
+        }
+      }
+      if (values.empty()) {
+        row.insert(row.end(), {0.0, std::nullopt, std::nullopt});
+        continue;
+      }
+      DrumSweepSpread spread;
+      spread.members = static_cast<int>(values.size());
+      for (double v : values) spread.mean += v / values.size();
+      if (values.size() >= 2) {
+        double squares = 0.0;
+        for (double v : values) squares += (v - spread.mean) * (v - spread.mean);
+        spread.sd = std::sqrt(squares / (values.size() - 1));
+      }
+      field.spread[name] = spread;
+      row.insert(row.end(), {static_cast<double>(spread.members), spread.mean, spread.sd});
+    }
+    table.AddRow(row);
+  }
+  int with_seeds = 0;
+  for (const DrumSweepField& field : out->fields) with_seeds += field.members.size() >= 2 ? 1 : 0;
+  out->scalars["fields"] = static_cast<double>(out->fields.size());
+  out->scalars["fields_with_several_members"] = static_cast<double>(with_seeds);
+  out->fields_csv = table.ToCsv();
+}
+
 // The layer depths are grid depths k·d̄ computed in metres and divided by d̄, and the CSV's
 // depths went through text: the same row can differ from a layer depth in the last bits. A
 // margin far below the grid step keeps that rounding from moving a row across a layer boundary.
@@ -65,17 +131,28 @@ constexpr double kDepthMarginDiameters = 1e-6;
 
 std::string DrumSweepCaseLabel(const std::string& stem) {
   // The speed part: "_w" + digits + "." + digits, followed by "_" or the end.
-  for (size_t at = stem.find("_w"); at != std::string::npos; at = stem.find("_w", at + 1)) {
+  std::string label = stem;
+  for (size_t at = label.find("_w"); at != std::string::npos; at = label.find("_w", at + 1)) {
     size_t k = at + 2;
     const size_t digits_begin = k;
-    while (k < stem.size() && std::isdigit(static_cast<unsigned char>(stem[k]))) ++k;
-    if (k == digits_begin || k >= stem.size() || stem[k] != '.') continue;
+    while (k < label.size() && std::isdigit(static_cast<unsigned char>(label[k]))) ++k;
+    if (k == digits_begin || k >= label.size() || label[k] != '.') continue;
     const size_t fraction_begin = ++k;
-    while (k < stem.size() && std::isdigit(static_cast<unsigned char>(stem[k]))) ++k;
-    if (k == fraction_begin || (k < stem.size() && stem[k] != '_')) continue;
-    return stem.substr(0, at) + stem.substr(k);
+    while (k < label.size() && std::isdigit(static_cast<unsigned char>(label[k]))) ++k;
+    if (k == fraction_begin || (k < label.size() && label[k] != '_')) continue;
+    label = label.substr(0, at) + label.substr(k);
+    break;
   }
-  return stem;
+  // The seed part: "_seed" + digits, followed by "_" or the end.
+  for (size_t at = label.find("_seed"); at != std::string::npos;
+       at = label.find("_seed", at + 1)) {
+    size_t k = at + 5;
+    const size_t digits_begin = k;
+    while (k < label.size() && std::isdigit(static_cast<unsigned char>(label[k]))) ++k;
+    if (k == digits_begin || (k < label.size() && label[k] != '_')) continue;
+    return label.substr(0, at) + label.substr(k);
+  }
+  return label;
 }
 
 absl::StatusOr<std::vector<DrumProfileRow>> ParseDrumProfiles(const std::string& csv_text,
@@ -122,6 +199,7 @@ absl::StatusOr<DrumSweepMember> LoadDrumSweepMember(const std::string& run_path)
   absl::StatusOr<std::map<std::string, double>> results = reader->ReadResults();
   if (!results.ok()) return results.status();
   member.scalars = *std::move(results);
+  member.seed = reader->metadata().seed;
   if (!member.scalars.count("paper_speed_deg_per_s")) {
     return absl::InvalidArgumentError(absl::StrCat(
         run_path, ": /results lacks paper_speed_deg_per_s (not a rotating_drum run?)"));
@@ -165,14 +243,17 @@ absl::StatusOr<DrumSweepAnalysis> AnalyseDrumSweep(const std::vector<DrumSweepMe
        "surface_angle_deg", "z_surf_diameters", "z_2_diameters", "z_th_diameters",
        "z_3_diameters", "h_f_diameters", "inertial_number_at_zth", "inertial_number_at_z2",
        "delta_theta_plateau_deg",
-       "stationary", "mu_i_points", "creep_points"});
+       "stationary", "mu_i_points", "creep_points", "creep_mu_per_delta_theta_deg"});
   analysis::Table mu_i_table({"member", "z_over_d", "inertial_number", "friction_ratio"});
   analysis::Table creep_table({"member", "z_over_d", "delta_theta_deg", "friction_ratio"});
   std::vector<double> pooled_i, pooled_mu, creep_delta_theta, creep_mu;
+  std::vector<std::optional<double>> creep_slopes;  // per member, from its own creep points
   // Per case: (log10 thesis speed, value) for h_f, z_th and log10 I_th (at z_th and at z_2).
   std::map<std::string, std::vector<std::pair<double, double>>> h_f_by_case, z_th_by_case,
       i_th_by_case, i_z2_by_case;
   std::map<std::string, int> index_of_case;
+  // Fields keyed by (case, thesis speed); the index is the field's order of first appearance.
+  std::map<std::pair<std::string, double>, int> index_of_field;
   int layered = 0;
   for (size_t m = 0; m < members.size(); ++m) {
     const DrumSweepMember& member = members[m];
@@ -182,6 +263,7 @@ absl::StatusOr<DrumSweepAnalysis> AnalyseDrumSweep(const std::vector<DrumSweepMe
     const bool layers = HasLayers(member);
     layered += layers ? 1 : 0;
     int mu_i_points = 0, creep_points = 0;
+    std::vector<double> member_creep_delta_theta, member_creep_mu;
     for (const DrumProfileRow& row : member.profile) {
       if (!layers || !row.friction_ratio.has_value()) continue;
       const double z = row.z_over_d;
@@ -200,9 +282,15 @@ absl::StatusOr<DrumSweepAnalysis> AnalyseDrumSweep(const std::vector<DrumSweepMe
         creep_delta_theta.push_back(*row.delta_theta_deg);
         creep_mu.push_back(*row.friction_ratio);
         creep_table.AddRow({static_cast<double>(m), z, row.delta_theta_deg, row.friction_ratio});
+        member_creep_delta_theta.push_back(*row.delta_theta_deg);
+        member_creep_mu.push_back(*row.friction_ratio);
         ++creep_points;
       }
     }
+    std::map<std::string, double> member_fit;
+    AddSlope(member_creep_delta_theta, member_creep_mu, "slope", &member_fit);
+    creep_slopes.push_back(member_fit.count("slope") ? std::optional<double>(member_fit["slope"])
+                                                     : std::nullopt);
     const double speed = *Scalar(member, "paper_speed_deg_per_s");
     const std::optional<double> h_f = Scalar(member, "h_f_diameters");
     const std::optional<double> i_th = Scalar(member, "inertial_number_at_zth");
@@ -220,11 +308,28 @@ absl::StatusOr<DrumSweepAnalysis> AnalyseDrumSweep(const std::vector<DrumSweepMe
     const int case_index =
         index_of_case.emplace(member.case_label, static_cast<int>(index_of_case.size()))
             .first->second;
+    const auto [field_it, new_field] = index_of_field.emplace(
+        std::make_pair(member.case_label, speed), static_cast<int>(index_of_field.size()));
+    if (new_field) {
+      out.fields.push_back({member.case_label, speed, {}, {}});
+    }
+    DrumSweepField& field = out.fields[field_it->second];
+    for (int other : field.members) {
+      if (member.seed.has_value() && members[other].seed == member.seed) {
+        return absl::InvalidArgumentError(absl::StrCat(
+            "drum sweep: members '", members[other].label, "' and '", member.label,
+            "' are the same flow field (", member.case_label, " at ", speed,
+            " deg/s) with the same seed ", *member.seed,
+            ": the same run twice would understate the seed spread"));
+      }
+    }
+    field.members.push_back(static_cast<int>(m));
     members_table.AddRow({static_cast<double>(m), static_cast<double>(case_index), speed, Scalar(member, "drum_speed_deg_per_s"),
                           Scalar(member, "froude_number"), Scalar(member, "surface_angle_deg"),
                           z_surf, Scalar(member, "z_2_diameters"), z_th, z_3, h_f, i_th, i_z2,
                           Scalar(member, "delta_theta_plateau_deg"), Scalar(member, "stationary"),
-                          static_cast<double>(mu_i_points), static_cast<double>(creep_points)});
+                          static_cast<double>(mu_i_points), static_cast<double>(creep_points),
+                          creep_slopes.back()});
   }
   s["members_with_layers"] = layered;
   s["mu_i_points"] = static_cast<double>(pooled_i.size());
@@ -267,6 +372,7 @@ absl::StatusOr<DrumSweepAnalysis> AnalyseDrumSweep(const std::vector<DrumSweepMe
       AddSlope(x, y, absl::StrCat("case", index, "_", name), &s);
     }
   }
+  AddFieldSpreads(members, creep_slopes, &out);
   out.case_labels.resize(index_of_case.size());
   for (const auto& [label, index] : index_of_case) out.case_labels[index] = label;
   out.members_csv = members_table.ToCsv();

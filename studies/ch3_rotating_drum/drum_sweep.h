@@ -24,9 +24,17 @@
 //    analysed before it existed, give no point to the second).
 // A member without layers (layers_found = 0) or without z_surf / z_th / z_3 contributes no
 // points of the kind that needs them and is still listed.
+//
+// SEEDS: members with the same case and thesis speed are seeds of one flow field (a seed copy
+// of a config is named <stem>_seed<N>, which the case label drops). Per field the sweep gives
+// the mean and the sample standard deviation (n − 1) over its members of each of
+// kDrumSweepFieldQuantities, so a comparison between fields can be set against how far one
+// field's seeds scatter. Two members of one field with the same seed are the same run twice
+// (the engine is deterministic) and are refused: pooling them would shrink the spread.
 #ifndef STUDIES_CH3_ROTATING_DRUM_DRUM_SWEEP_H_
 #define STUDIES_CH3_ROTATING_DRUM_DRUM_SWEEP_H_
 
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
@@ -48,20 +56,51 @@ struct DrumSweepMember {
   std::string case_label;  // the stem without the speed, e.g. drum_periodic_ci
   std::map<std::string, double> scalars;  // the run's /results
   std::vector<DrumProfileRow> profile;    // width-averaged rows, z/d̄ increasing into the bed
+  std::optional<uint64_t> seed;           // the run's /metadata seed; nullopt if unknown
+};
+
+// The per-run scalars summarised over a field's seeds. The two log10_ ones are taken from
+// inertial_number_at_zth / _at_z2 (runs analysed before the log10_ scalars existed have those);
+// creep_mu_per_delta_theta_deg is the straight line through the member's own creep points
+// (the pooling rule above, at least 3 points), as the members table lists it.
+inline constexpr const char* kDrumSweepFieldQuantities[] = {
+    "surface_angle_deg",      "surface_s_shape_deg",          "z_th_diameters",
+    "z_2_diameters",          "h_f_diameters",                "log10_inertial_number_at_zth",
+    "log10_inertial_number_at_z2", "delta_theta_plateau_deg", "velocity_decay_length_diameters",
+    "mu_s",                   "mu_i_slope_b",                 "creep_friction_ratio",
+    "creep_mu_per_delta_theta_deg"};
+
+struct DrumSweepSpread {
+  int members = 0;            // members that have the quantity
+  double mean = 0.0;
+  std::optional<double> sd;   // sample standard deviation; nullopt for fewer than 2 members
+};
+
+// One flow field: a case at one thesis speed, with the members (indices) that ran it.
+struct DrumSweepField {
+  std::string case_label;
+  double paper_speed_deg_per_s = 0.0;
+  std::vector<int> members;
+  std::map<std::string, DrumSweepSpread> spread;  // by quantity; absent if no member has it
 };
 
 struct DrumSweepAnalysis {
   std::map<std::string, double> scalars;
   // One row per member (in the order given): its case index (cases numbered in order of first
-  // appearance, as case_labels), speed, layer depths, h_f, I_th (at z_th and at z_2), θ_d.
+  // appearance, as case_labels), speed, layer depths, h_f, I_th (at z_th and at z_2), θ_d, and
+  // its own creep slope.
   std::string members_csv;
   std::vector<std::string> case_labels;  // case_labels[k] is case k
   std::string mu_i_points_csv;   // the pooled μ(I) points (member index, z, I, μ)
   std::string creep_points_csv;  // the pooled creep points (member index, z, δθ, μ)
+  // Flow fields in order of first appearance; fields_csv has one row per field: its index, case
+  // index, speed, member count, then <quantity>_members, _mean, _sd per field quantity.
+  std::vector<DrumSweepField> fields;
+  std::string fields_csv;
 };
 
-// "drum_periodic_w33.69_ci" -> "drum_periodic_ci": drops the `_w<digits>.<digits>` speed part;
-// a stem without one is its own case.
+// "drum_periodic_w33.69_ci" -> "drum_periodic_ci": drops the `_w<digits>.<digits>` speed part
+// and a `_seed<digits>` part; a stem without either is its own case.
 std::string DrumSweepCaseLabel(const std::string& stem);
 
 // The width-averaged rows of a <run>.profiles.csv (columns z_over_d, inertial_number,
@@ -69,12 +108,13 @@ std::string DrumSweepCaseLabel(const std::string& stem);
 absl::StatusOr<std::vector<DrumProfileRow>> ParseDrumProfiles(const std::string& csv_text,
                                                               const std::string& source);
 
-// Reads a run file's /results and the <run without .h5>.profiles.csv beside it. NotFound
+// Reads a run file's /results, its /metadata seed and the <run without .h5>.profiles.csv
+// beside it. NotFound
 // names the missing file; InvalidArgument a run whose results lack paper_speed_deg_per_s.
 absl::StatusOr<DrumSweepMember> LoadDrumSweepMember(const std::string& run_path);
 
-// Fails with InvalidArgument for no members, two members with the same label, or a member
-// without a finite paper_speed_deg_per_s; the fits' scalars are left out (and mu_i_fit_found /
+// Fails with InvalidArgument for no members, two members with the same label, a member
+// without a finite paper_speed_deg_per_s, or two members of one field with the same seed; the fits' scalars are left out (and mu_i_fit_found /
 // creep_fit_found = 0) when too few points exist.
 absl::StatusOr<DrumSweepAnalysis> AnalyseDrumSweep(const std::vector<DrumSweepMember>& members);
 

@@ -5,8 +5,9 @@
 //       --runs=$PWD/out/sweep/drum_periodic_w02.59_ci.h5,$PWD/out/sweep/drum_periodic_w05.73_ci.h5,... \
 //       --output_prefix=$PWD/out/sweep/periodic_ci_sweep
 // Writes <prefix>.h5 (/results: the pooled fits; /metadata: the member runs),
-// <prefix>.members.csv, <prefix>.mu_i_points.csv, <prefix>.creep_points.csv, and prints the
-// comparison with the thesis's Fig. 3.5 values.
+// <prefix>.members.csv, <prefix>.mu_i_points.csv, <prefix>.creep_points.csv,
+// <prefix>.fields.csv (per flow field: the spread over its seeds), and prints the comparison
+// with the thesis's Fig. 3.5 values and the seed spread of each field run more than once.
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -82,6 +83,33 @@ void PrintComparison(const DrumSweepAnalysis& sweep) {
   }
 }
 
+// Only fields run with several seeds: their spread is what a difference between two fields
+// has to beat.
+void PrintSeedSpread(const DrumSweepAnalysis& sweep, const std::vector<DrumSweepMember>& members) {
+  for (const DrumSweepField& field : sweep.fields) {
+    if (field.members.size() < 2) continue;
+    std::printf("\nseed spread of %s at %g deg/s over %zu members (", field.case_label.c_str(),
+                field.paper_speed_deg_per_s, field.members.size());
+    for (size_t k = 0; k < field.members.size(); ++k) {
+      const DrumSweepMember& member = members[field.members[k]];
+      std::printf("%s%s", k ? ", " : "", member.label.c_str());
+      if (member.seed.has_value()) std::printf(" seed %llu", static_cast<unsigned long long>(*member.seed));
+    }
+    std::printf("): mean, sample sd (n - 1)\n");
+    for (const char* name : kDrumSweepFieldQuantities) {
+      const auto it = field.spread.find(name);
+      if (it == field.spread.end()) continue;
+      const DrumSweepSpread& spread = it->second;
+      if (spread.sd.has_value()) {
+        std::printf("  %-34s %-12.5g +- %-10.3g (%d members)\n", name, spread.mean, *spread.sd,
+                    spread.members);
+      } else {
+        std::printf("  %-34s %-12.5g (1 member)\n", name, spread.mean);
+      }
+    }
+  }
+}
+
 absl::Status Run() {
   const std::string prefix = absl::GetFlag(FLAGS_output_prefix);
   if (prefix.empty()) return absl::InvalidArgumentError("--output_prefix is required");
@@ -105,11 +133,16 @@ absl::Status Run() {
   for (size_t k = 0; k < sweep.case_labels.size(); ++k) {
     metadata.extra[absl::StrCat("case_", k)] = sweep.case_labels[k];
   }
+  for (size_t f = 0; f < sweep.fields.size(); ++f) {
+    metadata.extra[absl::StrCat("field_", f)] = absl::StrCat(
+        sweep.fields[f].case_label, " at ", sweep.fields[f].paper_speed_deg_per_s, " deg/s");
+  }
   // Tables first, the .h5 last: a complete .h5 means the whole sweep output is there.
   for (const auto& [suffix, text] :
        {std::pair<const char*, const std::string*>{"members.csv", &sweep.members_csv},
         {"mu_i_points.csv", &sweep.mu_i_points_csv},
-        {"creep_points.csv", &sweep.creep_points_csv}}) {
+        {"creep_points.csv", &sweep.creep_points_csv},
+        {"fields.csv", &sweep.fields_csv}}) {
     RETURN_IF_ERROR(WriteFileAtomically(absl::StrCat(prefix, ".", suffix), *text));
   }
   ASSIGN_OR_RETURN(RunWriter writer, RunWriter::Create(prefix + ".h5", metadata));
@@ -123,8 +156,9 @@ absl::Status Run() {
   }
   for (const auto& [name, value] : sweep.scalars) std::printf("  %-48s %.6g\n", name.c_str(), value);
   PrintComparison(sweep);
-  std::printf("\n  wrote %s.h5 and %s.{members,mu_i_points,creep_points}.csv\n", prefix.c_str(),
-              prefix.c_str());
+  PrintSeedSpread(sweep, members);
+  std::printf("\n  wrote %s.h5 and %s.{members,mu_i_points,creep_points,fields}.csv\n",
+              prefix.c_str(), prefix.c_str());
   return absl::OkStatus();
 }
 

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <string>
 
+#include "absl/strings/str_cat.h"
 #include "analysis/table/table.h"
 #include "granular/io/hdf5_writer.h"
 #include "gtest/gtest.h"
@@ -45,6 +46,69 @@ TEST(DrumSweepTest, CaseLabelDropsOnlyTheSpeed) {
   EXPECT_EQ(DrumSweepCaseLabel("drum_w21_mu0.4_w02.59_lite"), "drum_w21_mu0.4_lite");
   EXPECT_EQ(DrumSweepCaseLabel("drum_w10_mu0.4_w67.38"), "drum_w10_mu0.4");
   EXPECT_EQ(DrumSweepCaseLabel("column_collapse"), "column_collapse");
+  EXPECT_EQ(DrumSweepCaseLabel("drum_periodic_w67.38_lite_seed2"), "drum_periodic_lite");
+  EXPECT_EQ(DrumSweepCaseLabel("drum_periodic_w67.38_seed12_lite"), "drum_periodic_lite");
+  EXPECT_EQ(DrumSweepCaseLabel("drum_periodic_w67.38_lite_seedless"), "drum_periodic_lite_seedless");
+}
+
+TEST(DrumSweepTest, SeedsOfOneFieldGiveItsMeanAndSampleSpread) {
+  // Three seeds of the 67.38 °/s field and one run of the 33.69 °/s field of the same case.
+  std::vector<DrumSweepMember> members;
+  const double angles[] = {27.0, 28.0, 30.0}, i_th[] = {1e-3, 1e-2, 1e-1};
+  for (int k = 0; k < 3; ++k) {
+    DrumSweepMember m = SyntheticMember(absl::StrCat("drum_periodic_w67.38_lite_seed", k + 1),
+                                        67.38, 8.0, 6.0, 0.41, 0.86, 0.6, -0.01 * (k + 1));
+    m.seed = k + 1;
+    m.scalars["surface_angle_deg"] = angles[k];
+    m.scalars["inertial_number_at_zth"] = i_th[k];
+    members.push_back(m);
+  }
+  DrumSweepMember other = SyntheticMember("drum_periodic_w33.69_lite", 33.69, 8.0, 6.0, 0.41,
+                                          0.86, 0.6, -0.01);
+  other.seed = 1;
+  other.scalars["surface_angle_deg"] = 25.0;
+  members.insert(members.begin() + 1, other);
+  absl::StatusOr<DrumSweepAnalysis> sweep = AnalyseDrumSweep(members);
+  ASSERT_TRUE(sweep.ok()) << sweep.status();
+  ASSERT_EQ(sweep->case_labels.size(), 1u);
+  ASSERT_EQ(sweep->fields.size(), 2u);
+  EXPECT_EQ(sweep->scalars.at("fields"), 2.0);
+  EXPECT_EQ(sweep->scalars.at("fields_with_several_members"), 1.0);
+  const DrumSweepField& seeds = sweep->fields[0];
+  EXPECT_EQ(seeds.paper_speed_deg_per_s, 67.38);
+  EXPECT_EQ(seeds.members, (std::vector<int>{0, 2, 3}));
+  // 27, 28, 30: mean 85/3; squares (4/3)² + (1/3)² + (5/3)² = 42/9 over n − 1 = 2.
+  const DrumSweepSpread& angle = seeds.spread.at("surface_angle_deg");
+  EXPECT_EQ(angle.members, 3);
+  EXPECT_NEAR(angle.mean, 85.0 / 3.0, 1e-12);
+  ASSERT_TRUE(angle.sd.has_value());
+  EXPECT_NEAR(*angle.sd, std::sqrt(42.0 / 18.0), 1e-12);
+  // log10 I_th from the plain inertial numbers: −3, −2, −1.
+  const DrumSweepSpread& log_i = seeds.spread.at("log10_inertial_number_at_zth");
+  EXPECT_NEAR(log_i.mean, -2.0, 1e-12);
+  EXPECT_NEAR(*log_i.sd, 1.0, 1e-12);
+  // The same z_th in every seed: no spread. Each seed's own creep points lie on its line,
+  // c = −0.01, −0.02, −0.03.
+  EXPECT_EQ(*seeds.spread.at("z_th_diameters").sd, 0.0);
+  EXPECT_NEAR(seeds.spread.at("creep_mu_per_delta_theta_deg").mean, -0.02, 1e-12);
+  EXPECT_NEAR(*seeds.spread.at("creep_mu_per_delta_theta_deg").sd, 0.01, 1e-12);
+  // A field with one member has a mean and no sd.
+  const DrumSweepField& single = sweep->fields[1];
+  EXPECT_EQ(single.members, (std::vector<int>{1}));
+  EXPECT_EQ(single.spread.at("surface_angle_deg").mean, 25.0);
+  EXPECT_FALSE(single.spread.at("surface_angle_deg").sd.has_value());
+  EXPECT_EQ(single.spread.count("mu_s"), 0u);  // no member has it
+  absl::StatusOr<analysis::Table> table = analysis::Table::FromCsv(sweep->fields_csv, "fields");
+  ASSERT_TRUE(table.ok()) << table.status();
+  EXPECT_EQ(table->row_count(), 2u);
+  EXPECT_NEAR(*table->Column("surface_angle_deg_sd")->at(0), std::sqrt(42.0 / 18.0), 1e-12);
+  EXPECT_FALSE(table->Column("surface_angle_deg_sd")->at(1).has_value());
+
+  // The same seed twice in one field is the same run twice.
+  members[3].seed = 1;
+  const absl::Status twice = AnalyseDrumSweep(members).status();
+  EXPECT_EQ(twice.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(twice.message().find("same seed 1"), std::string::npos) << twice.message();
 }
 
 TEST(DrumSweepTest, PooledFitsRecoverTheLawsOfEveryMember) {
@@ -153,6 +217,7 @@ TEST(DrumSweepTest, LoadsARunFileAndItsProfileTable) {
   const std::string run = dir + "/drum_periodic_w11.23_ci.h5";
   RunMetadata metadata;
   metadata.study_name = "ch3_rotating_drum";
+  metadata.seed = 7;
   absl::StatusOr<RunWriter> writer = RunWriter::Create(run, metadata);
   ASSERT_TRUE(writer.ok()) << writer.status();
   ASSERT_TRUE(writer->WriteScalarResults({{"paper_speed_deg_per_s", 11.23}, {"z_th_diameters", 9}}).ok());
@@ -169,6 +234,7 @@ TEST(DrumSweepTest, LoadsARunFileAndItsProfileTable) {
   EXPECT_EQ(member->case_label, "drum_periodic_ci");
   EXPECT_EQ(member->scalars.at("z_th_diameters"), 9.0);
   EXPECT_EQ(member->profile.size(), 1u);
+  EXPECT_EQ(member->seed, std::optional<uint64_t>(7));
   EXPECT_FALSE(LoadDrumSweepMember(dir + "/x.csv").ok());
 }
 
