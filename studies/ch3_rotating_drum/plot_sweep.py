@@ -8,7 +8,9 @@ Reads <prefix>.members.csv, .mu_i_points.csv and .creep_points.csv and the poole
 (a) mu(I) of every member with the pooled and the thesis fits, mu against delta-theta in the
 creep layers, (b) h_f = z_2 - z_surf (and z_th - z_surf: the thesis has z_2 = z_th, and z_th comes from the
 smoother |v| profile) and (c) I_th against the thesis speed, one line per case, read at z_th
-and (dashed) at z_2, where the thesis reads it.
+and (dashed) at z_2, where the thesis reads it. Members of one case at one speed are seeds of
+one flow field: (b) and (c) join the fields' means and draw the seeds' sample sd as error bars
+(drum_sweep's .fields.csv lists the same means and sds).
 """
 import sys
 
@@ -21,6 +23,35 @@ import numpy as np
 from drum_tables import read_csv, run_stem, text
 
 THESIS = {"mu_s": 0.4148, "b": 0.8628, "mu_1": 0.4089, "mu_2": 0.7643, "i_0": 0.279}
+
+
+def draw_against_speed(ax, speeds, values, log, style, colour, label):
+    """One case's values against the thesis speed. Members at one speed are seeds of one flow
+    field (drum_sweep.h): the line joins the fields' means, with the sample sd (n − 1) as an
+    error bar where a field has several seeds (for an inertial number, of log10), and each
+    seed is a dot. Returns the line."""
+    keep = np.isfinite(values) & (values > 0 if log else True)
+    speeds, values = speeds[keep], (np.log10(values[keep]) if log else values[keep])
+    field_speeds = np.unique(speeds)
+    mean = np.array([np.mean(values[speeds == w]) for w in field_speeds])
+    sd = np.array([np.std(values[speeds == w], ddof=1) if np.sum(speeds == w) > 1 else 0.0
+                   for w in field_speeds])
+    if log:
+        y = 10.0 ** mean
+        err = [y - 10.0 ** (mean - sd), 10.0 ** (mean + sd) - y]
+    else:
+        y, err = mean, sd
+    kwargs = {"color": colour} if colour is not None else {}
+    seeded = len(field_speeds) < len(speeds)
+    line = ax.errorbar(field_speeds, y, yerr=err if seeded else None, fmt=style, capsize=2,
+                       label=label + (" (seed mean ± sd)" if seeded else ""), **kwargs).lines[0]
+    if seeded:
+        ax.plot(speeds, 10.0 ** values if log else values, ".", color=line.get_color(), ms=3,
+                alpha=0.6)
+    ax.set_xscale("log")
+    if log:
+        ax.set_yscale("log")
+    return line
 
 
 def main(sweep):
@@ -77,26 +108,20 @@ def main(sweep):
     ax_creep.set_title("(a) creep: z_th < z ≤ z_3")
     ax_creep.legend(fontsize=6)
     for k in sorted(set(member_case)):
-        sel = (members["case"] == k) & np.isfinite(members["h_f_diameters"])
-        order = np.argsort(speeds[sel])
+        in_case = members["case"] == k
         label = case_name(k)
-        line, = ax_hf.semilogx(speeds[sel][order], members["h_f_diameters"][sel][order], "o-",
-                               label=label + r": $z_2 - z_{surf}$")
-        sel_th = (members["case"] == k) & np.isfinite(members["z_th_diameters"])
-        order_th = np.argsort(speeds[sel_th])
-        ax_hf.semilogx(speeds[sel_th][order_th],
-                       (members["z_th_diameters"] - members["z_surf_diameters"])[sel_th][order_th],
-                       "s--", color=line.get_color(), label=label + r": $z_{th} - z_{surf}$")
-        sel = (members["case"] == k) & np.isfinite(members["inertial_number_at_zth"])
-        order = np.argsort(speeds[sel])
-        line, = ax_ith.loglog(speeds[sel][order], members["inertial_number_at_zth"][sel][order],
-                              "o-", label=label + r": at $z_{th}$")
+        line = draw_against_speed(ax_hf, speeds[in_case], members["h_f_diameters"][in_case],
+                                  False, "o-", None, label + r": $z_2 - z_{surf}$")
+        draw_against_speed(ax_hf, speeds[in_case],
+                           (members["z_th_diameters"] - members["z_surf_diameters"])[in_case],
+                           False, "s--", line.get_color(), label + r": $z_{th} - z_{surf}$")
+        line = draw_against_speed(ax_ith, speeds[in_case],
+                                  members["inertial_number_at_zth"][in_case], True, "o-", None,
+                                  label + r": at $z_{th}$")
         # Sweeps written before drum_sweep listed I at z_2 have no such column.
         if "inertial_number_at_z2" in members:
-            sel = (members["case"] == k) & np.isfinite(members["inertial_number_at_z2"])
-            order = np.argsort(speeds[sel])
-            ax_ith.loglog(speeds[sel][order], members["inertial_number_at_z2"][sel][order], "s--",
-                          color=line.get_color(), label=label + r": at $z_2$")
+            draw_against_speed(ax_ith, speeds[in_case], members["inertial_number_at_z2"][in_case],
+                               True, "s--", line.get_color(), label + r": at $z_2$")
     ax_hf.set_xlabel(r"thesis $\omega$ [°/s]")
     ax_hf.set_ylabel(r"$h_f/\bar d$")
     ax_hf.set_title("(b)")
