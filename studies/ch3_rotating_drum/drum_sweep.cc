@@ -77,7 +77,9 @@ void AddFieldSpreads(const std::vector<DrumSweepMember>& members,
                      DrumSweepAnalysis* out) {
   std::vector<std::string> columns = {"field", "case", "paper_speed_deg_per_s", "members"};
   for (const char* name : kDrumSweepFieldQuantities) {
-    for (const char* suffix : {"_members", "_mean", "_sd"}) columns.push_back(absl::StrCat(name, suffix));
+    for (const char* suffix : {"_members", "_mean", "_sd"}) {
+      columns.push_back(absl::StrCat(name, suffix));
+    }
   }
   analysis::Table table(columns);
   std::map<std::string, int> index_of_case;

@@ -114,8 +114,9 @@ absl::StatusOr<std::vector<DrumProfileRow>> ParseDrumProfiles(const std::string&
 absl::StatusOr<DrumSweepMember> LoadDrumSweepMember(const std::string& run_path);
 
 // Fails with InvalidArgument for no members, two members with the same label, a member
-// without a finite paper_speed_deg_per_s, or two members of one field with the same seed; the fits' scalars are left out (and mu_i_fit_found /
-// creep_fit_found = 0) when too few points exist.
+// without a finite paper_speed_deg_per_s, or two members of one field with the same seed;
+// the fits' scalars are left out (and mu_i_fit_found / creep_fit_found = 0) when too few
+// points exist.
 absl::StatusOr<DrumSweepAnalysis> AnalyseDrumSweep(const std::vector<DrumSweepMember>& members);
 
 }  // namespace granular

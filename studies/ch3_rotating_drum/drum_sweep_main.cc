@@ -93,7 +93,9 @@ void PrintSeedSpread(const DrumSweepAnalysis& sweep, const std::vector<DrumSweep
     for (size_t k = 0; k < field.members.size(); ++k) {
       const DrumSweepMember& member = members[field.members[k]];
       std::printf("%s%s", k ? ", " : "", member.label.c_str());
-      if (member.seed.has_value()) std::printf(" seed %llu", static_cast<unsigned long long>(*member.seed));
+      if (member.seed.has_value()) {
+        std::printf(" seed %llu", static_cast<unsigned long long>(*member.seed));
+      }
     }
     std::printf("): mean, sample sd (n - 1)\n");
     for (const char* name : kDrumSweepFieldQuantities) {

@@ -48,7 +48,8 @@ TEST(DrumSweepTest, CaseLabelDropsOnlyTheSpeed) {
   EXPECT_EQ(DrumSweepCaseLabel("column_collapse"), "column_collapse");
   EXPECT_EQ(DrumSweepCaseLabel("drum_periodic_w67.38_lite_seed2"), "drum_periodic_lite");
   EXPECT_EQ(DrumSweepCaseLabel("drum_periodic_w67.38_seed12_lite"), "drum_periodic_lite");
-  EXPECT_EQ(DrumSweepCaseLabel("drum_periodic_w67.38_lite_seedless"), "drum_periodic_lite_seedless");
+  EXPECT_EQ(DrumSweepCaseLabel("drum_periodic_w67.38_lite_seedless"),
+            "drum_periodic_lite_seedless");
 }
 
 TEST(DrumSweepTest, SeedsOfOneFieldGiveItsMeanAndSampleSpread) {
