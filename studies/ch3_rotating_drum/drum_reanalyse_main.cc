@@ -1,5 +1,6 @@
 // Re-runs the drum analysis (drum_observables.h) on a finished run file, without simulating:
-//   bazel run //studies/ch3_rotating_drum:drum_reanalyse -- --run=/abs/out/run.h5 \
+// (one command line; a trailing backslash would continue the comment, -Wcomment):
+//   bazel run //studies/ch3_rotating_drum:drum_reanalyse -- --run=/abs/out/run.h5
 //       [--config=/abs/other_analysis.pbtxt] [--tables_prefix=/abs/out/run]
 //       [--output_run=/abs/out/new.h5]
 // The study (and its analysis_parameters) come from the run file's embedded config unless

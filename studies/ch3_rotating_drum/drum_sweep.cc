@@ -132,27 +132,29 @@ constexpr double kDepthMarginDiameters = 1e-6;
 }  // namespace
 
 std::string DrumSweepCaseLabel(const std::string& stem) {
+  auto end_of_digits = [](const std::string& text, size_t k) {
+    while (k < text.size() && std::isdigit(static_cast<unsigned char>(text[k]))) ++k;
+    return k;
+  };
+  auto ends_part = [](const std::string& text, size_t k) {
+    return k == text.size() || text[k] == '_';
+  };
   // The speed part: "_w" + digits + "." + digits, followed by "_" or the end.
   std::string label = stem;
   for (size_t at = label.find("_w"); at != std::string::npos; at = label.find("_w", at + 1)) {
-    size_t k = at + 2;
-    const size_t digits_begin = k;
-    while (k < label.size() && std::isdigit(static_cast<unsigned char>(label[k]))) ++k;
-    if (k == digits_begin || k >= label.size() || label[k] != '.') continue;
-    const size_t fraction_begin = ++k;
-    while (k < label.size() && std::isdigit(static_cast<unsigned char>(label[k]))) ++k;
-    if (k == fraction_begin || (k < label.size() && label[k] != '_')) continue;
-    label = label.substr(0, at) + label.substr(k);
+    const size_t point = end_of_digits(label, at + 2);
+    if (point == at + 2 || point >= label.size() || label[point] != '.') continue;
+    const size_t end = end_of_digits(label, point + 1);
+    if (end == point + 1 || !ends_part(label, end)) continue;
+    label = label.substr(0, at) + label.substr(end);
     break;
   }
   // The seed part: "_seed" + digits, followed by "_" or the end.
-  for (size_t at = label.find("_seed"); at != std::string::npos;
-       at = label.find("_seed", at + 1)) {
-    size_t k = at + 5;
-    const size_t digits_begin = k;
-    while (k < label.size() && std::isdigit(static_cast<unsigned char>(label[k]))) ++k;
-    if (k == digits_begin || (k < label.size() && label[k] != '_')) continue;
-    return label.substr(0, at) + label.substr(k);
+  const std::string seed = "_seed";
+  for (size_t at = label.find(seed); at != std::string::npos; at = label.find(seed, at + 1)) {
+    const size_t end = end_of_digits(label, at + seed.size());
+    if (end == at + seed.size() || !ends_part(label, end)) continue;
+    return label.substr(0, at) + label.substr(end);
   }
   return label;
 }

@@ -1,8 +1,8 @@
 // Pools finished rotating-drum runs into the sweep-level results of thesis Fig. 3.5
 // (drum_sweep.h): μ(I) over every flow field, μ against δθ in the creep layers, h_f and I_th
-// against the rotation speed.
-//   bazel run //studies/ch3_rotating_drum:drum_sweep -- \
-//       --runs=$PWD/out/sweep/drum_periodic_w02.59_ci.h5,$PWD/out/sweep/drum_periodic_w05.73_ci.h5,... \
+// against the rotation speed (one command line; a trailing backslash would continue the comment):
+//   bazel run //studies/ch3_rotating_drum:drum_sweep --
+//       --runs=$PWD/out/sweep/drum_periodic_w02.59_ci.h5,$PWD/out/sweep/drum_periodic_w05.73_ci.h5,...
 //       --output_prefix=$PWD/out/sweep/periodic_ci_sweep
 // Writes <prefix>.h5 (/results: the pooled fits; /metadata: the member runs),
 // <prefix>.members.csv, <prefix>.mu_i_points.csv, <prefix>.creep_points.csv,

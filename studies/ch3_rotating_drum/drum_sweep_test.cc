@@ -46,7 +46,11 @@ TEST(DrumSweepTest, CaseLabelDropsOnlyTheSpeed) {
   EXPECT_EQ(DrumSweepCaseLabel("drum_w21_mu0.4_w02.59_lite"), "drum_w21_mu0.4_lite");
   EXPECT_EQ(DrumSweepCaseLabel("drum_w10_mu0.4_w67.38"), "drum_w10_mu0.4");
   EXPECT_EQ(DrumSweepCaseLabel("column_collapse"), "column_collapse");
+  EXPECT_EQ(DrumSweepCaseLabel("drum_w21_mu0.4_mur0.05_w02.59_lite"),
+            "drum_w21_mu0.4_mur0.05_lite");
+  EXPECT_EQ(DrumSweepCaseLabel("drum_w10_mu0.4_w67."), "drum_w10_mu0.4_w67.");
   EXPECT_EQ(DrumSweepCaseLabel("drum_periodic_w67.38_lite_seed2"), "drum_periodic_lite");
+  EXPECT_EQ(DrumSweepCaseLabel("drum_periodic_w67.38_lite_seed"), "drum_periodic_lite_seed");
   EXPECT_EQ(DrumSweepCaseLabel("drum_periodic_w67.38_seed12_lite"), "drum_periodic_lite");
   EXPECT_EQ(DrumSweepCaseLabel("drum_periodic_w67.38_lite_seedless"),
             "drum_periodic_lite_seedless");
