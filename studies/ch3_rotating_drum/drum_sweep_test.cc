@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <string>
+#include <utility>
 
 #include "absl/strings/str_cat.h"
 #include "analysis/table/table.h"
@@ -41,19 +42,21 @@ DrumSweepMember SyntheticMember(const std::string& label, double speed, double z
   return m;
 }
 
-TEST(DrumSweepTest, CaseLabelDropsOnlyTheSpeed) {
-  EXPECT_EQ(DrumSweepCaseLabel("drum_periodic_w33.69_ci"), "drum_periodic_ci");
-  EXPECT_EQ(DrumSweepCaseLabel("drum_w21_mu0.4_w02.59_lite"), "drum_w21_mu0.4_lite");
-  EXPECT_EQ(DrumSweepCaseLabel("drum_w10_mu0.4_w67.38"), "drum_w10_mu0.4");
-  EXPECT_EQ(DrumSweepCaseLabel("column_collapse"), "column_collapse");
-  EXPECT_EQ(DrumSweepCaseLabel("drum_w21_mu0.4_mur0.05_w02.59_lite"),
-            "drum_w21_mu0.4_mur0.05_lite");
-  EXPECT_EQ(DrumSweepCaseLabel("drum_w10_mu0.4_w67."), "drum_w10_mu0.4_w67.");
-  EXPECT_EQ(DrumSweepCaseLabel("drum_periodic_w67.38_lite_seed2"), "drum_periodic_lite");
-  EXPECT_EQ(DrumSweepCaseLabel("drum_periodic_w67.38_lite_seed"), "drum_periodic_lite_seed");
-  EXPECT_EQ(DrumSweepCaseLabel("drum_periodic_w67.38_seed12_lite"), "drum_periodic_lite");
-  EXPECT_EQ(DrumSweepCaseLabel("drum_periodic_w67.38_lite_seedless"),
-            "drum_periodic_lite_seedless");
+TEST(DrumSweepTest, CaseLabelDropsOnlyTheSpeedAndTheSeed) {
+  const std::pair<const char*, const char*> stem_and_case[] = {
+      {"drum_periodic_w33.69_ci", "drum_periodic_ci"},
+      {"drum_w21_mu0.4_w02.59_lite", "drum_w21_mu0.4_lite"},
+      {"drum_w10_mu0.4_w67.38", "drum_w10_mu0.4"},
+      {"column_collapse", "column_collapse"},
+      {"drum_w21_mu0.4_mur0.05_w02.59_lite", "drum_w21_mu0.4_mur0.05_lite"},
+      {"drum_w10_mu0.4_w67.", "drum_w10_mu0.4_w67."},  // no fraction: not a speed
+      {"drum_periodic_w67.38_lite_seed2", "drum_periodic_lite"},
+      {"drum_periodic_w67.38_seed12_lite", "drum_periodic_lite"},
+      {"drum_periodic_w67.38_lite_seed", "drum_periodic_lite_seed"},  // no digits: not a seed
+      {"drum_periodic_w67.38_lite_seedless", "drum_periodic_lite_seedless"}};
+  for (const auto& [stem, case_label] : stem_and_case) {
+    EXPECT_EQ(DrumSweepCaseLabel(stem), case_label) << stem;
+  }
 }
 
 TEST(DrumSweepTest, SeedsOfOneFieldGiveItsMeanAndSampleSpread) {
