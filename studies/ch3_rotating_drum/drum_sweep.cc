@@ -82,14 +82,10 @@ void AddFieldSpreads(const std::vector<DrumSweepMember>& members,
     }
   }
   analysis::Table table(columns);
-  std::map<std::string, int> index_of_case;
   for (size_t f = 0; f < out->fields.size(); ++f) {
     DrumSweepField& field = out->fields[f];
-    const int case_index =
-        index_of_case.emplace(field.case_label, static_cast<int>(index_of_case.size()))
-            .first->second;
     std::vector<std::optional<double>> row = {static_cast<double>(f),
-                                              static_cast<double>(case_index),
+                                              static_cast<double>(field.case_index),
                                               field.paper_speed_deg_per_s,
                                               static_cast<double>(field.members.size())};
     for (const char* name : kDrumSweepFieldQuantities) {
@@ -315,7 +311,7 @@ absl::StatusOr<DrumSweepAnalysis> AnalyseDrumSweep(const std::vector<DrumSweepMe
     const auto [field_it, new_field] = index_of_field.emplace(
         std::make_pair(member.case_label, speed), static_cast<int>(index_of_field.size()));
     if (new_field) {
-      out.fields.push_back({member.case_label, speed, {}, {}});
+      out.fields.push_back({member.case_label, case_index, speed, {}, {}});
     }
     DrumSweepField& field = out.fields[field_it->second];
     for (int other : field.members) {
@@ -328,9 +324,9 @@ absl::StatusOr<DrumSweepAnalysis> AnalyseDrumSweep(const std::vector<DrumSweepMe
       }
     }
     field.members.push_back(static_cast<int>(m));
-    members_table.AddRow({static_cast<double>(m), static_cast<double>(case_index), speed, Scalar(member, "drum_speed_deg_per_s"),
-                          Scalar(member, "froude_number"), Scalar(member, "surface_angle_deg"),
-                          z_surf, Scalar(member, "z_2_diameters"), z_th, z_3, h_f, i_th, i_z2,
+    members_table.AddRow({static_cast<double>(m), static_cast<double>(case_index), speed,
+                          Scalar(member, "drum_speed_deg_per_s"), Scalar(member, "froude_number"),
+                          Scalar(member, "surface_angle_deg"), z_surf, Scalar(member, "z_2_diameters"), z_th, z_3, h_f, i_th, i_z2,
                           Scalar(member, "delta_theta_plateau_deg"), Scalar(member, "stationary"),
                           static_cast<double>(mu_i_points), static_cast<double>(creep_points),
                           creep_slopes.back()});

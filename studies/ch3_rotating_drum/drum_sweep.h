@@ -79,6 +79,7 @@ struct DrumSweepSpread {
 // One flow field: a case at one thesis speed, with the members (indices) that ran it.
 struct DrumSweepField {
   std::string case_label;
+  int case_index = 0;  // the case's index in DrumSweepAnalysis::case_labels
   double paper_speed_deg_per_s = 0.0;
   std::vector<int> members;
   std::map<std::string, DrumSweepSpread> spread;  // by quantity; absent if no member has it

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "analysis/table/table.h"
@@ -117,6 +118,27 @@ TEST(DrumSweepTest, SeedsOfOneFieldGiveItsMeanAndSampleSpread) {
   const absl::Status twice = AnalyseDrumSweep(members).status();
   EXPECT_EQ(twice.code(), absl::StatusCode::kInvalidArgument);
   EXPECT_NE(twice.message().find("same seed 1"), std::string::npos) << twice.message();
+}
+
+TEST(DrumSweepTest, EachFieldNamesItsCaseInOrderOfFirstAppearance) {
+  // Periodic 67.38, narrow 67.38, periodic 33.69: fields 0, 1, 2 of cases 0, 1, 0.
+  const std::vector<DrumSweepMember> members = {
+      SyntheticMember("drum_periodic_w67.38_lite", 67.38, 8.0, 6.0, 0.41, 0.86, 0.6, -0.01),
+      SyntheticMember("drum_w10_mu0.4_w67.38_lite", 67.38, 8.0, 6.0, 0.41, 0.86, 0.6, -0.01),
+      SyntheticMember("drum_periodic_w33.69_lite", 33.69, 8.0, 6.0, 0.41, 0.86, 0.6, -0.01)};
+  absl::StatusOr<DrumSweepAnalysis> sweep = AnalyseDrumSweep(members);
+  ASSERT_TRUE(sweep.ok()) << sweep.status();
+  ASSERT_EQ(sweep->case_labels,
+            (std::vector<std::string>{"drum_periodic_lite", "drum_w10_mu0.4_lite"}));
+  ASSERT_EQ(sweep->fields.size(), 3u);
+  absl::StatusOr<analysis::Table> table = analysis::Table::FromCsv(sweep->fields_csv, "fields");
+  ASSERT_TRUE(table.ok()) << table.status();
+  const int expected_case[] = {0, 1, 0};
+  for (int f = 0; f < 3; ++f) {
+    EXPECT_EQ(sweep->fields[f].case_index, expected_case[f]) << "field " << f;
+    EXPECT_EQ(sweep->case_labels[sweep->fields[f].case_index], sweep->fields[f].case_label);
+    EXPECT_EQ(*table->Column("case")->at(f), expected_case[f]) << "field " << f;
+  }
 }
 
 TEST(DrumSweepTest, PooledFitsRecoverTheLawsOfEveryMember) {
