@@ -1,6 +1,8 @@
 """Reading the drum study's outputs for the figure and check scripts beside it: the CSV tables a
-run or sweep writes next to its .h5 file, and the .h5 file's /results scalars."""
+run or sweep writes next to its .h5 file, the .h5 file's /results scalars, and the run's config
+(protobuf text format, as /metadata/config_text keeps it)."""
 import csv
+import re
 import sys
 
 import h5py
@@ -47,3 +49,78 @@ def runs_and_flag(args, flag, allowed, script, usage):
     if not runs:
         sys.exit(usage)
     return value, runs
+
+
+_TEXT_FORMAT_TOKEN = re.compile(
+    r'\s+|#[^\n]*|"(?:[^"\\]|\\.)*"|[{}<>:;,\[\]]|[A-Za-z_][A-Za-z0-9_.]*|[-+]?[0-9.][0-9.eE+-]*')
+
+
+def _text_format_tokens(config):
+    tokens, at = [], 0
+    while at < len(config):
+        found = _TEXT_FORMAT_TOKEN.match(config, at)
+        if not found:
+            raise ValueError("config text: cannot read %r at character %d" % (config[at:at + 20], at))
+        token = found.group(0)
+        if not (token.isspace() or token.startswith("#")):
+            tokens.append((token, at))
+        at = found.end()
+    return tokens
+
+
+def read_text_format(config):
+    """A protobuf text-format message as a dict from field name to the list of its values (a
+    repeated field has several): a nested message is such a dict, a quoted string a str, a
+    number a float, an enum or bool its word. Layout and comments do not matter, so a config
+    reads the same however it was written; the field names are not checked against the schema
+    (the engine has done that before the run)."""
+    tokens = _text_format_tokens(config)
+    position = [0]
+
+    def peek():
+        return tokens[position[0]][0] if position[0] < len(tokens) else None
+
+    def take():
+        if position[0] >= len(tokens):
+            raise ValueError("config text: ends inside a message")
+        position[0] += 1
+        return tokens[position[0] - 1]
+
+    def scalar(token, at):
+        if token.startswith('"'):
+            return bytes(token[1:-1], "utf-8").decode("unicode_escape")
+        if token[0].isdigit() or token[0] in "+-.":
+            return float(token)
+        if token[0].isalpha() or token[0] == "_":
+            return token
+        raise ValueError("config text: expected a value, got %r at character %d" % (token, at))
+
+    def message(closing):
+        fields = {}
+        while peek() != closing:
+            name, at = take()
+            if not (name[0].isalpha() or name[0] == "_"):
+                raise ValueError("config text: expected a field name, got %r at character %d"
+                                 % (name, at))
+            if peek() == ":":
+                take()
+            token, at = take()
+            if token in ("{", "<"):
+                values = [message("}" if token == "{" else ">")]
+            elif token == "[":
+                values = []
+                while peek() != "]":
+                    values.append(scalar(*take()))
+                    if peek() == ",":
+                        take()
+                take()
+            else:
+                values = [scalar(token, at)]
+            fields.setdefault(name, []).extend(values)
+            if peek() in (";", ","):
+                take()
+        if closing is not None:
+            take()
+        return fields
+
+    return message(None)

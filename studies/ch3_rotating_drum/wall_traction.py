@@ -16,43 +16,59 @@ with their contacts: write_contacts: true):
     bead within d̄ of x = 0 and not in the mantle's layer, i.e. nearer the axis than 0.9 of the
     outermost fixed bead);
 each with the contact count, the share sliding (|f_t| >= 0.99 μ_w |f_n|), the mean |f_t|/|f_n|
-and the mean |f_t|/(μ_w |f_n|). μ_w is read from the config's pairs: the sliding friction of
-the free beads' material against the wall's material ("front") or the glued beads' material.
+and the mean |f_t|/(μ_w |f_n|). μ_w is the sliding friction of the free beads' material against
+the front wall's material or the rear glued beads' material, from the config's pairs or its
+default pair, as the engine resolves it.
 """
-import re
 import sys
 
 import h5py
 import numpy as np
 
-from drum_tables import text
+from drum_tables import read_text_format, text
 
 SLIDING = 0.99  # |f_t| at >= 99 % of the Coulomb limit counts as sliding
 MANTLE_SHARE = 0.9
 
 
-def wall_names(config):
-    return re.findall(r'^walls \{ name: "([^"]+)"', config, flags=re.M)
+def _one(message, field, default=None):
+    values = message.get(field)
+    return values[0] if values else default
 
 
-def wall_material(config, wall):
-    found = re.search(r'^walls \{ name: "%s" material: "([^"]+)"' % re.escape(wall), config,
-                      flags=re.M)
-    if not found:
-        sys.exit("wall_traction: no wall named '%s' with a material in the run's config" % wall)
-    return found.group(1)
+def wall_frictions(config_text):
+    """(wall names in config order, μ_w at the front plane, μ_w at the rear wall's glued beads),
+    resolved as the engine does: the coefficients of the pair (free beads' material, the other
+    side's material), else the default pair."""
+    try:
+        config = read_text_format(config_text)
+    except ValueError as error:
+        sys.exit("wall_traction: the run's config_text: %s" % error)
+    walls = config.get("walls", [])
+    names = [_one(wall, "name") for wall in walls]
+    free = {_one(block, "material") for block in config.get("particles", [])
+            if "glued_layer" not in block}
+    if len(free) != 1:
+        sys.exit("wall_traction: the config has %d free-bead materials (%s); one is needed"
+                 % (len(free), sorted(free)))
+    bead = free.pop()
+    contact = _one(config, "contact", {})
 
+    def sliding_friction(other):
+        for pair in contact.get("pairs", []):
+            if {_one(pair, "first"), _one(pair, "second")} == {bead, other}:
+                return _one(_one(pair, "coefficients", {}), "sliding_friction", 0.0)
+        return _one(_one(contact, "default_pair", {}), "sliding_friction", 0.0)
 
-def pair_friction(config, material, wall_materials):
-    """Sliding friction of `material` against a material that is not a wall's."""
-    for first, second, mu in re.findall(
-            r'pairs \{ first: "([^"]+)" second: "([^"]+)" coefficients \{ sliding_friction: '
-            r'([0-9.eE+-]+)', config):
-        if material in (first, second):
-            other = second if first == material else first
-            if other not in wall_materials:
-                return float(mu)
-    sys.exit("wall_traction: no sliding_friction for material '%s' against the beads" % material)
+    def material_of(wall):
+        return _one(walls[names.index(wall)], "material") if wall in names else None
+
+    rear_glued = [_one(block, "material") for block in config.get("particles", [])
+                  if _one(_one(block, "glued_layer", {}), "wall") == "rear"]
+    rear = rear_glued[0] if rear_glued else material_of("rear")
+    mu_front = sliding_friction(material_of("front")) if "front" in names else None
+    mu_rear = sliding_friction(rear) if rear is not None else None
+    return names, mu_front, mu_rear
 
 
 def summarise(ratio_to_normal, mu_w):
@@ -93,15 +109,12 @@ def frame_ratios(frame, front_index, d):
 
 def analyse(path, every):
     with h5py.File(path, "r") as run:
-        config = text(run["metadata"]["config_text"][()])
+        names, mu_front, mu_rear = wall_frictions(text(run["metadata"]["config_text"][()]))
         d = float(text(run["metadata"]["extra"]["mean_diameter_m"][()]))
-        names = wall_names(config)
         if "front" not in names:
             sys.exit("%s: the config has no wall named 'front' (walls: %s)" % (path, names))
-        materials = {wall_material(config, name) for name in names}
-        mu_front = pair_friction(config, wall_material(config, "front"), materials)
-        # The rear wall's glued beads take its material (glued_layer).
-        mu_rear = pair_friction(config, wall_material(config, "rear"), materials)
+        if mu_rear is None:
+            sys.exit("%s: the config has no wall named 'rear' nor beads glued to one" % path)
         frames = sorted(run["frames"])[::every]
         front, rear = [], []
         for name in frames:

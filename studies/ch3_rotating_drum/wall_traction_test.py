@@ -14,18 +14,48 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import wall_traction  # noqa: E402
 
 D = 1.0e-3  # [m]
-# The drum configs' shape: walls in this order (front is index 2), the beads' material paired
-# with both wall materials.
+# The drum configs' shape: walls in this order (front is index 2), free beads of one material
+# paired with the front's and the glued beads' materials, glass-glass from the default pair.
 CONFIG = """materials { name: "glass" density_kg_per_m3: 2450 }
 materials { name: "wall_glass" density_kg_per_m3: 2450 }
 contact {
-  pairs { first: "glass" second: "glass" coefficients { sliding_friction: 0.4 } }
-  pairs { first: "glass" second: "wall_glass" coefficients { sliding_friction: 0.8 } }
+  default_pair { sliding_friction: 0.4 rolling_friction: 0.03 }
+  pairs { first: "wall_glass" second: "glass" coefficients { sliding_friction: 0.8 } }
   pairs { first: "glass" second: "front_glass" coefficients { sliding_friction: 0.5 } }
 }
+particles { material: "glass" lattice { max_count: 10 } }
+particles { material: "wall_glass" glued_layer { wall: "mantle" coverage: 0.5 } }
+particles { material: "wall_glass" glued_layer { wall: "rear" coverage: 0.5 } }
 walls { name: "mantle" material: "wall_glass" cylinder { radius_m: 0.05 } }
 walls { name: "rear" material: "wall_glass" plane { normal { x: 1 } } }
 walls { name: "front" material: "front_glass" plane { point_m { x: 0.02 } } }
+"""
+# The same config as someone might write it by hand: other line breaks, comments, optional
+# colons and separators, <> for a message.
+CONFIG_BY_HAND = """# drum
+materials { name: "glass"; density_kg_per_m3: 2450 }
+materials < name: "wall_glass" density_kg_per_m3: 2450 >
+walls {
+  name: "mantle"   # the cylinder
+  material: "wall_glass"
+  cylinder { radius_m: 5e-2 }
+}
+walls { name: "rear", material: "wall_glass" plane { normal { x: 1 } } }
+walls {
+  name: "front"
+  material: "front_glass"
+  plane { point_m { x: 0.02 } }
+}
+particles { material: "glass" lattice { max_count: 10 } }
+particles { material: "wall_glass" glued_layer { wall: "rear" } }
+contact {
+  pairs {
+    first: "glass" second: "front_glass"
+    coefficients { sliding_friction: 0.5 }
+  }
+  pairs { first: "glass" second: "wall_glass" coefficients: { sliding_friction: 0.8 } }
+  default_pair { sliding_friction: 0.4 }
+}
 """
 
 # Particles: 0 free; 1 glued on the rear wall (x < d, near the axis); 2 glued in the mantle's
@@ -105,6 +135,28 @@ class WallTractionTest(unittest.TestCase):
         with self.assertRaises(SystemExit) as bad:
             wall_traction.main(["--every=0", self.path])
         self.assertIn("--every=0", str(bad.exception))
+
+    def replace_config(self, config):
+        with h5py.File(self.path, "r+") as run:
+            del run["metadata/config_text"]
+            run["metadata/config_text"] = config.encode()
+
+    def test_the_config_reads_the_same_however_it_is_laid_out(self):
+        expected = wall_traction.analyse(self.path, every=1)
+        self.replace_config(CONFIG_BY_HAND)
+        self.assertEqual(wall_traction.analyse(self.path, every=1), expected)
+
+    def test_a_wall_without_its_own_pair_takes_the_default_pair(self):
+        self.replace_config(CONFIG.replace('second: "front_glass"', 'second: "lid_glass"'))
+        _, rows = wall_traction.analyse(self.path, every=1)
+        self.assertEqual(rows[0][1], 0.4)  # the front plane now at the default 0.4
+        self.assertEqual(rows[1][1], 0.8)
+
+    def test_an_unreadable_config_is_named(self):
+        self.replace_config(CONFIG + "walls { name: ")
+        with self.assertRaises(SystemExit) as bad:
+            wall_traction.analyse(self.path, every=1)
+        self.assertIn("config_text", str(bad.exception))
 
     def test_a_config_without_a_front_wall_is_named(self):
         with h5py.File(self.path, "r+") as run:
