@@ -122,10 +122,13 @@ TEST(DrumSweepTest, SeedsOfOneFieldGiveItsMeanAndSampleSpread) {
 
 TEST(DrumSweepTest, EachFieldNamesItsCaseInOrderOfFirstAppearance) {
   // Periodic 67.38, narrow 67.38, periodic 33.69: fields 0, 1, 2 of cases 0, 1, 0.
-  const std::vector<DrumSweepMember> members = {
-      SyntheticMember("drum_periodic_w67.38_lite", 67.38, 8.0, 6.0, 0.41, 0.86, 0.6, -0.01),
-      SyntheticMember("drum_w10_mu0.4_w67.38_lite", 67.38, 8.0, 6.0, 0.41, 0.86, 0.6, -0.01),
-      SyntheticMember("drum_periodic_w33.69_lite", 33.69, 8.0, 6.0, 0.41, 0.86, 0.6, -0.01)};
+  const std::pair<const char*, double> runs[] = {{"drum_periodic_w67.38_lite", 67.38},
+                                                 {"drum_w10_mu0.4_w67.38_lite", 67.38},
+                                                 {"drum_periodic_w33.69_lite", 33.69}};
+  std::vector<DrumSweepMember> members;
+  for (const auto& [label, speed] : runs) {
+    members.push_back(SyntheticMember(label, speed, 8.0, 6.0, 0.41, 0.86, 0.6, -0.01));
+  }
   absl::StatusOr<DrumSweepAnalysis> sweep = AnalyseDrumSweep(members);
   ASSERT_TRUE(sweep.ok()) << sweep.status();
   ASSERT_EQ(sweep->case_labels,
