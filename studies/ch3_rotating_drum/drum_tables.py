@@ -54,13 +54,16 @@ def runs_and_flag(args, flag, allowed, script, usage):
 _TEXT_FORMAT_TOKEN = re.compile(
     r'\s+|#[^\n]*|"(?:[^"\\]|\\.)*"|[{}<>:;,\[\]]|[A-Za-z_][A-Za-z0-9_.]*|[-+]?[0-9.][0-9.eE+-]*')
 
+_ESCAPES = {"n": "\n", "t": "\t", "r": "\r"}
+
 
 def _text_format_tokens(config):
     tokens, at = [], 0
     while at < len(config):
         found = _TEXT_FORMAT_TOKEN.match(config, at)
         if not found:
-            raise ValueError("config text: cannot read %r at character %d" % (config[at:at + 20], at))
+            raise ValueError("config text: cannot read %r at character %d"
+                             % (config[at:at + 20], at))
         token = found.group(0)
         if not (token.isspace() or token.startswith("#")):
             tokens.append((token, at))
@@ -88,7 +91,8 @@ def read_text_format(config):
 
     def scalar(token, at):
         if token.startswith('"'):
-            return bytes(token[1:-1], "utf-8").decode("unicode_escape")
+            return re.sub(r"\\(.)", lambda escape: _ESCAPES.get(escape.group(1), escape.group(1)),
+                          token[1:-1])
         if token[0].isdigit() or token[0] in "+-.":
             return float(token)
         if token[0].isalpha() or token[0] == "_":

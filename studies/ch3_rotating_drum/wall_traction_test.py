@@ -152,6 +152,12 @@ class WallTractionTest(unittest.TestCase):
         self.assertEqual(rows[0][1], 0.4)  # the front plane now at the default 0.4
         self.assertEqual(rows[1][1], 0.8)
 
+    def test_the_config_reader_keeps_strings_numbers_lists_and_words(self):
+        read = wall_traction.read_text_format(
+            'name: "d̄ \\"x\\"\\n" seed: -1.5e-3 walls { axis: [1, 0] model: EPSD2 } walls { }')
+        self.assertEqual(read, {"name": ['d̄ "x"\n'], "seed": [-1.5e-3],
+                                "walls": [{"axis": [1.0, 0.0], "model": ["EPSD2"]}, {}]})
+
     def test_an_unreadable_config_is_named(self):
         self.replace_config(CONFIG + "walls { name: ")
         with self.assertRaises(SystemExit) as bad:
