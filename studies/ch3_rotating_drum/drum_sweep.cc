@@ -326,7 +326,8 @@ absl::StatusOr<DrumSweepAnalysis> AnalyseDrumSweep(const std::vector<DrumSweepMe
     field.members.push_back(static_cast<int>(m));
     members_table.AddRow({static_cast<double>(m), static_cast<double>(case_index), speed,
                           Scalar(member, "drum_speed_deg_per_s"), Scalar(member, "froude_number"),
-                          Scalar(member, "surface_angle_deg"), z_surf, Scalar(member, "z_2_diameters"), z_th, z_3, h_f, i_th, i_z2,
+                          Scalar(member, "surface_angle_deg"), z_surf,
+                          Scalar(member, "z_2_diameters"), z_th, z_3, h_f, i_th, i_z2,
                           Scalar(member, "delta_theta_plateau_deg"), Scalar(member, "stationary"),
                           static_cast<double>(mu_i_points), static_cast<double>(creep_points),
                           creep_slopes.back()});
