@@ -56,6 +56,20 @@ sh_test(
 )
 
 sh_test(
+    name = "study_override_run_test",
+    size = "medium",
+    srcs = ["study_override_run_test.sh"],
+    args = [
+        "$(rootpath //studies/appC_calibration:column_collapse)",
+        "$(rootpath configs/tiny_collapse.pbtxt)",
+    ],
+    data = [
+        "configs/tiny_collapse.pbtxt",
+        "//studies/appC_calibration:column_collapse",
+    ],
+)
+
+sh_test(
     name = "sigkill_restart_test",
     size = "medium",
     srcs = ["sigkill_restart_test.sh"],

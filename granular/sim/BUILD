@@ -74,6 +74,30 @@ cc_library(
 )
 
 cc_library(
+    name = "study_override",
+    srcs = ["study_override.cc"],
+    hdrs = ["study_override.h"],
+    deps = [
+        "//granular/common:status_macros",
+        "@system_libs//:absl",
+        "@system_libs//:protobuf",
+    ],
+)
+
+cc_test(
+    name = "study_override_test",
+    size = "small",
+    srcs = ["study_override_test.cc"],
+    deps = [
+        ":study_config",
+        ":study_override",
+        "//proto:granular_cc_proto",
+        "@system_libs//:gtest_main",
+        "@system_libs//:protobuf",
+    ],
+)
+
+cc_library(
     name = "liggghts_data_file",
     srcs = ["liggghts_data_file.cc"],
     hdrs = ["liggghts_data_file.h"],

@@ -101,5 +101,6 @@ sh_test(
         "column_collapse_sweep.py",
         "column_collapse_sweep_test.py",
         "configs/column_collapse_paper.pbtxt",
+        ":column_collapse",
     ],
 )

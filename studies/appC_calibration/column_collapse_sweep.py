@@ -36,23 +36,12 @@ def fail(message):
     sys.exit(2)
 
 
-def variant(config_text, parameter, value, seed, output_path):
-    """The config with default_pair.<parameter> = value, seed and output path replaced."""
-    pair = re.search(r"default_pair\s*\{[^}]*\}", config_text)
-    if pair is None:
-        fail("the config has no single-line default_pair { ... } block")
-    block = pair.group(0)
-    field = re.compile(r"\b%s:\s*[-+0-9.eE]+" % parameter)
-    if len(field.findall(block)) != 1:
-        fail("default_pair must set %s exactly once (found %d)" % (parameter, len(field.findall(block))))
-    text = config_text.replace(block, field.sub("%s: %.10g" % (parameter, value), block), 1)
-    text, seeds = re.subn(r"(?m)^seed:\s*\d+", "seed: %d" % seed, text)
-    if seeds != 1:
-        fail("the config must have one top-level `seed:` line")
-    text, outputs = re.subn(r'path:\s*"[^"]*"', 'path: "%s"' % output_path, text)
-    if outputs != 1:
-        fail("the config must have one output path")
-    return text
+def overrides(parameter, value, seed, output_path):
+    """The study binary's --set for one point: the config is parsed and changed by the engine
+    (granular/sim/study_override.h), so its layout does not matter and the run file keeps the
+    config that ran."""
+    return "--set=" + ",".join(["contact.default_pair.%s=%.10g" % (parameter, value),
+                                "seed=%d" % seed, "output.path=%s" % output_path])
 
 
 def read_results(log_path):
@@ -94,19 +83,18 @@ def summarize(values, results):
     return rows
 
 
-def run_point(binary, work_dir, config_text, parameter, value, seed):
+def run_point(binary, work_dir, config_path, parameter, value, seed):
     stem = "%s_%g_seed%d" % (parameter, value, seed)
-    config_path = os.path.join(work_dir, stem + ".pbtxt")
     log_path = os.path.join(work_dir, stem + ".log")
     if os.path.exists(log_path):
         values = read_results(log_path)
         if "angle_of_repose_deg" in values:
             return value, seed, values
-    with open(config_path, "w") as out:
-        out.write(variant(config_text, parameter, value, seed, stem + ".h5"))
     with open(log_path + ".tmp", "w") as log:
-        status = subprocess.call([binary, "--config=" + config_path, "--output_dir=" + work_dir,
-                                  "--threads=1"], stdout=log, stderr=subprocess.STDOUT)
+        status = subprocess.call([binary, "--config=" + config_path,
+                                  overrides(parameter, value, seed, stem + ".h5"),
+                                  "--output_dir=" + work_dir, "--threads=1"],
+                                 stdout=log, stderr=subprocess.STDOUT)
     if status != 0:
         # A failed run (e.g. a bead rolling out of the domain at low mu_r) is a result of the
         # sweep, not a reason to lose the others: it is counted and its error printed.
@@ -124,7 +112,8 @@ def main():
     parser.add_argument("--parameter", required=True, choices=sorted(PARAMETERS))
     parser.add_argument("--values", required=True, help="comma-separated values")
     parser.add_argument("--seeds", default="1", help="comma-separated seeds (default 1)")
-    parser.add_argument("--config", default="studies/appC_calibration/configs/column_collapse_paper.pbtxt")
+    parser.add_argument("--config",
+                        default="studies/appC_calibration/configs/column_collapse_paper.pbtxt")
     parser.add_argument("--output_dir", default="out/appC_calibration/sweep")
     parser.add_argument("--binary", default=os.path.join(here, "column_collapse"))
     parser.add_argument("--jobs", type=int, default=1, help="runs side by side (one thread each)")
@@ -143,12 +132,12 @@ def main():
         fail("--jobs: %d, need >= 1" % args.jobs)
     config_path = os.path.join(workspace, args.config)
     work_dir = os.path.join(workspace, args.output_dir)
+    if not os.path.isfile(config_path):
+        fail("--config: no file %s" % config_path)
     os.makedirs(work_dir, exist_ok=True)
-    with open(config_path) as config:
-        config_text = config.read()
 
     with concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
-        futures = [pool.submit(run_point, args.binary, work_dir, config_text, args.parameter, v, s)
+        futures = [pool.submit(run_point, args.binary, work_dir, config_path, args.parameter, v, s)
                    for v in values for s in seeds]
         results = [f.result() for f in futures]
 

@@ -1,52 +1,77 @@
 #!/usr/bin/python3
-"""The sweep's config variants: exactly the requested field changes, anything ambiguous refused."""
+"""The sweep's overrides reach the study binary, which accepts each parameter and refuses a
+misspelt one; the summary table's rows."""
 import os
+import subprocess
 import sys
 import unittest
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import column_collapse_sweep as sweep  # noqa: E402
 
-CONFIG = os.path.join(os.path.dirname(os.path.abspath(__file__)), "configs", "column_collapse_paper.pbtxt")
+HERE = os.path.dirname(os.path.abspath(__file__))
+CONFIG = os.path.join(HERE, "configs", "column_collapse_paper.pbtxt")
+BINARY = os.path.join(HERE, "column_collapse")
+TMP = os.environ.get("TEST_TMPDIR", "/tmp")
 
 
-class VariantTest(unittest.TestCase):
-    def setUp(self):
-        with open(CONFIG) as config:
-            self.text = config.read()
+class OverridesTest(unittest.TestCase):
+    def test_names_the_field_the_seed_and_the_output(self):
+        self.assertEqual(sweep.overrides("rolling_friction", 0.12, 7, "x.h5"),
+                         "--set=contact.default_pair.rolling_friction=0.12,seed=7,output.path=x.h5")
 
-    def test_changes_only_the_field_the_seed_and_the_output(self):
-        out = sweep.variant(self.text, "rolling_friction", 0.12, 7, "x.h5")
-        self.assertIn("default_pair { sliding_friction: 0.4 rolling_friction: 0.12 restitution: 0.82 }", out)
-        self.assertIn("\nseed: 7\n", out)
-        self.assertIn('path: "x.h5"', out)
-        changed = [(a, b) for a, b in zip(self.text.splitlines(), out.splitlines()) if a != b]
-        self.assertEqual(len(changed), 3, changed)
-        self.assertEqual(len(self.text.splitlines()), len(out.splitlines()))
-
-    def test_each_parameter_is_a_default_pair_field(self):
+    def test_the_engine_accepts_each_parameter(self):
+        # The study binary parses and validates the overridden config: a field name the proto
+        # does not have, or a value it refuses, fails here rather than in a sweep.
         for parameter in sweep.PARAMETERS:
-            out = sweep.variant(self.text, parameter, 0.25, 1, "x.h5")
-            self.assertIn("%s: 0.25" % parameter, out)
+            done = subprocess.run([BINARY, "--config=" + CONFIG, "--validate_only",
+                                   sweep.overrides(parameter, 0.25, 3, "x.h5")],
+                                  capture_output=True, text=True)
+            self.assertEqual(done.returncode, 0, done.stderr)
+            self.assertIn("config is valid", done.stdout)
+            self.assertIn("contact.default_pair.%s=0.25" % parameter, done.stdout)
 
-    def test_refuses_a_config_without_the_field(self):
-        text = self.text.replace("rolling_friction: 0.07 ", "")
-        with self.assertRaises(SystemExit):
-            sweep.variant(text, "rolling_friction", 0.1, 1, "x.h5")
+    def test_the_engine_refuses_a_misspelt_parameter(self):
+        done = subprocess.run([BINARY, "--config=" + CONFIG, "--validate_only",
+                               sweep.overrides("rolling_fricton", 0.25, 3, "x.h5")],
+                              capture_output=True, text=True)
+        self.assertNotEqual(done.returncode, 0)
+        self.assertIn("rolling_fricton", done.stderr)
 
+    def test_run_point_passes_the_overrides_and_reads_the_summary(self):
+        work = os.path.join(TMP, "run_point")
+        os.makedirs(work, exist_ok=True)
+        fake = os.path.join(work, "fake_study")
+        with open(fake, "w") as script:
+            script.write('#!/bin/sh\necho "$@" > "%s/args"\n'
+                         'echo "  angle_of_repose_deg                      12.5"\n' % work)
+        os.chmod(fake, 0o755)
+        value, seed, results = sweep.run_point(fake, work, CONFIG, "restitution", 0.5, 4)
+        self.assertEqual((value, seed, results), (0.5, 4, {"angle_of_repose_deg": 12.5}))
+        with open(os.path.join(work, "args")) as args:
+            passed = args.read().split()
+        self.assertIn("--config=" + CONFIG, passed)
+        self.assertIn("--set=contact.default_pair.restitution=0.5,seed=4,"
+                      "output.path=restitution_0.5_seed4.h5", passed)
+        self.assertIn("--output_dir=" + work, passed)
+
+
+class SummaryTest(unittest.TestCase):
     def test_reads_the_study_summary(self):
         path = os.path.join(os.environ.get("TEST_TMPDIR", "/tmp"), "summary.log")
         with open(path, "w") as log:
             log.write("study column_collapse\n  angle_of_repose_deg                      11.0321\n"
                       "  pile_height_m                            0.009\n  wrote x.h5\n")
-        self.assertEqual(sweep.read_results(path), {"angle_of_repose_deg": 11.0321, "pile_height_m": 0.009})
+        self.assertEqual(sweep.read_results(path),
+                         {"angle_of_repose_deg": 11.0321, "pile_height_m": 0.009})
 
 
 class SummarizeTest(unittest.TestCase):
     def test_rows_hold_means_spread_failures_and_halves(self):
         def run(angle, lower, upper):
             return {"angle_of_repose_deg": angle, "pile_height_m": 0.01,
-                    "angle_of_repose_lower_half_deg": lower, "angle_of_repose_upper_half_deg": upper}
+                    "angle_of_repose_lower_half_deg": lower,
+                    "angle_of_repose_upper_half_deg": upper}
         results = [(0.07, 1, run(11.0, 9.0, 13.0)), (0.07, 2, run(12.0, 10.0, 14.0)),
                    (0.2, 1, run(14.0, 12.0, 16.0)), (0.2, 2, {"error": "left the domain"})]
         rows = sweep.summarize([0.2, 0.07], results)

@@ -42,8 +42,10 @@ cc_library(
         "//granular/io:hdf5_writer",
         "//granular/io:xdmf_sidecar",
         "//granular/sim:study_config",
+        "//granular/sim:study_override",
         "//granular/sim:study_runner",
         "//proto:granular_cc_proto",
         "@system_libs//:absl",
+        "@system_libs//:protobuf",
     ],
 )

@@ -10,12 +10,15 @@
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "google/protobuf/text_format.h"
 #include "granular/common/status_macros.h"
 #include "granular/io/atomic_file.h"
 #include "granular/io/directories.h"
 #include "granular/io/hdf5_writer.h"
 #include "granular/io/xdmf_sidecar.h"
 #include "granular/sim/study_config.h"
+#include "granular/sim/study_override.h"
 #include "studies/common/golden.h"
 #include "studies/common/version.h"
 
@@ -33,6 +36,11 @@ ABSL_FLAG(std::string, golden, "", "Golden file to compare the observables with;
 ABSL_FLAG(std::string, write_golden, "",
           "Write a golden file from this run's observables (tolerances from --tolerances).");
 ABSL_FLAG(std::string, tolerances, "", "Tolerance spec (text ToleranceSpec) for --write_golden.");
+ABSL_FLAG(std::vector<std::string>, set, {},
+          "Overrides of config fields, path=value separated by commas, applied in order before "
+          "validation, e.g. --set=seed=2,contact.default_pair.sliding_friction=0.3,"
+          "walls[mantle].rotation.angular_speed_deg_per_s=9,analysis_parameters[key]=1 "
+          "(granular/sim/study_override.h). The run file keeps the overridden config.");
 ABSL_FLAG(bool, quiet, false, "No progress or summary on stderr.");
 ABSL_FLAG(bool, validate_only, false, "Validate the config and exit.");
 
@@ -49,6 +57,15 @@ std::string ReadFile(const std::string& path) {
 std::string DirectoryOf(const std::string& path) {
   const size_t slash = path.rfind('/');
   return slash == std::string::npos ? "." : path.substr(0, slash);
+}
+
+// The run file must describe the run that was made, and re-analysis parses it: with overrides
+// that is the overridden proto, printed, under a comment naming the file and the overrides.
+std::string OverriddenConfigText(const std::string& config_path, const std::string& override_note,
+                                 const proto::Study& study) {
+  std::string text;
+  google::protobuf::TextFormat::PrintToString(study, &text);
+  return absl::StrCat("# ", config_path, override_note, "\n", text);
 }
 
 absl::Status WriteRunFile(const std::string& path, const proto::Study& study,
@@ -81,13 +98,24 @@ absl::Status WriteRunFile(const std::string& path, const proto::Study& study,
 absl::Status Run(const StudyDefinition& definition) {
   const std::string config_path =
       absl::GetFlag(FLAGS_config).empty() ? definition.default_config : absl::GetFlag(FLAGS_config);
+  const std::vector<std::string> overrides = absl::GetFlag(FLAGS_set);
   ASSIGN_OR_RETURN(proto::Study study, LoadStudy(config_path));
+  RETURN_IF_ERROR(ApplyOverrides(overrides, study));
+  const std::string override_note =
+      overrides.empty() ? "" : absl::StrCat(" with --set=", absl::StrJoin(overrides, ","));
   RETURN_IF_ERROR(ValidateStudy(study));
+  if (!overrides.empty() && !absl::GetFlag(FLAGS_write_golden).empty()) {
+    // A golden names the config file it came from; an overridden run has no such file.
+    return absl::InvalidArgumentError(
+        "--write_golden takes no --set: write the overridden config to a file and pass --config");
+  }
   if (absl::GetFlag(FLAGS_validate_only)) {
-    std::printf("%s: config is valid\n", config_path.c_str());
+    std::printf("%s%s: config is valid\n", config_path.c_str(), override_note.c_str());
     return absl::OkStatus();
   }
-  const std::string config_text = ReadFile(config_path);
+  const std::string config_text = overrides.empty()
+                                      ? ReadFile(config_path)
+                                      : OverriddenConfigText(config_path, override_note, study);
 
   std::string output_dir = absl::GetFlag(FLAGS_output_dir);
   if (output_dir.empty()) {
@@ -121,8 +149,8 @@ absl::Status Run(const StudyDefinition& definition) {
     table_paths.push_back(path);
   }
 
-  std::printf("study %s (config %s, seed %llu)\n", study.name().c_str(), config_path.c_str(),
-              static_cast<unsigned long long>(study.seed()));
+  std::printf("study %s (config %s%s, seed %llu)\n", study.name().c_str(), config_path.c_str(),
+              override_note.c_str(), static_cast<unsigned long long>(study.seed()));
   std::printf("  %d free + %d fixed particles, d_mean = %.4g m, k_n = %.6g N/m, dt = %.6g s "
               "(t_c/%.3g)\n",
               record.info.free_particles, record.info.fixed_particles, record.info.mean_diameter,
@@ -157,7 +185,8 @@ absl::Status Run(const StudyDefinition& definition) {
 int StudyMain(int argc, char** argv, const StudyDefinition& definition) {
   absl::SetProgramUsageMessage(absl::StrCat(
       "Runs the ", definition.name, " study: bazel run //studies/...:", definition.name,
-      " -- [--config=<file.pbtxt>] [--output_dir=<dir>] [--threads=N] [--golden=<file>]"));
+      " -- [--config=<file.pbtxt>] [--set=path=value,...] [--output_dir=<dir>] [--threads=N] "
+      "[--golden=<file>]"));
   absl::ParseCommandLine(argc, argv);
   const absl::Status status = Run(definition);
   if (!status.ok()) {

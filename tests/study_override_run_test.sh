@@ -1,0 +1,78 @@
+#!/usr/bin/env bash
+# --set through a study binary: an overridden run equals the run of a config file edited the
+# same way (frames, time series and results, value for value), its run file keeps the
+# overridden config, and a bad override stops the run before anything is written.
+set -euo pipefail
+binary="$1"; config="$2"
+out="${TEST_TMPDIR:-$(mktemp -d)}"
+set_args="seed=2,contact.default_pair.sliding_friction=0.3,stages[collapse].duration_s=0.01"
+
+"$binary" --config="$config" --set="$set_args" --output_dir="$out/set" --threads=1 \
+  --quiet >/dev/null
+sed -e 's/^seed: 1$/seed: 2/' \
+    -e 's/default_pair { sliding_friction: 0.4 /default_pair { sliding_friction: 0.3 /' \
+    -e 's/  duration_s: 0.02$/  duration_s: 0.01/' "$config" > "$out/edited.pbtxt"
+if [ "$(diff "$config" "$out/edited.pbtxt" | grep -c '^>')" != 3 ]; then
+  echo "the fixture changed: the sed edits no longer match three lines" >&2; exit 1
+fi
+"$binary" --config="$out/edited.pbtxt" --output_dir="$out/edited" --threads=1 --quiet >/dev/null
+"$binary" --config="$config" --output_dir="$out/plain" --threads=1 --quiet >/dev/null
+
+/usr/bin/python3 - "$out" <<'PY'
+import sys
+import h5py
+import numpy as np
+
+out = sys.argv[1]
+
+def datasets(path):
+    values = {}
+    with h5py.File(path, "r") as run:
+        def keep(name, item):
+            if isinstance(item, h5py.Dataset) and not name.startswith("metadata"):
+                values[name] = item[()]
+        run.visititems(keep)
+        config = run["metadata/config_text"][()]
+    return values, config.decode() if isinstance(config, bytes) else str(config)
+
+overridden, text = datasets(out + "/set/tiny_collapse.h5")
+edited, _ = datasets(out + "/edited/tiny_collapse.h5")
+plain, _ = datasets(out + "/plain/tiny_collapse.h5")
+if sorted(overridden) != sorted(edited):
+    sys.exit("the overridden and the edited runs hold different datasets")
+for name in overridden:
+    if not np.array_equal(overridden[name], edited[name]):
+        sys.exit("dataset %s differs between the overridden and the edited run" % name)
+# The comparison can fail: without the overrides the same datasets differ.
+if all(np.array_equal(overridden[n], plain[n]) for n in overridden if n in plain
+       and np.shape(overridden[n]) == np.shape(plain[n])):
+    sys.exit("the run without overrides matches: the comparison is not sensitive")
+first = text.splitlines()[0]
+if not (first.startswith("# ") and "with --set=" + "seed=2" in first):
+    sys.exit("the run file's config does not name its overrides: %r" % first)
+for expected in ("seed: 2", "sliding_friction: 0.3", "duration_s: 0.01"):
+    if expected not in text:
+        sys.exit("the run file's config lacks %r" % expected)
+print("overridden run = edited config's run over %d datasets; config kept with its overrides"
+      % len(overridden))
+PY
+
+# A bad override is refused with its field named, and nothing is written.
+if "$binary" --config="$config" --set="contact.default_pair.slidng_friction=0.3" \
+     --output_dir="$out/bad" --quiet 2> "$out/bad.err"; then
+  echo "a misspelt override ran" >&2; exit 1
+fi
+grep -q "slidng_friction" "$out/bad.err" || { cat "$out/bad.err" >&2; exit 1; }
+if [ -e "$out/bad" ]; then echo "a refused run left $out/bad behind" >&2; exit 1; fi
+# A value outside the validated range is caught by the same checks as a config file's.
+if "$binary" --config="$config" --set="contact.default_pair.restitution=1.5" \
+     --validate_only 2> "$out/range.err"; then
+  echo "restitution 1.5 passed validation" >&2; exit 1
+fi
+grep -q "restitution" "$out/range.err" || { cat "$out/range.err" >&2; exit 1; }
+if "$binary" --config="$config" --set="seed=3" --write_golden="$out/g.pbtxt" --quiet \
+     --output_dir="$out/golden" 2> "$out/golden.err"; then
+  echo "--write_golden with --set ran" >&2; exit 1
+fi
+grep -q "write_golden takes no --set" "$out/golden.err" || { cat "$out/golden.err" >&2; exit 1; }
+echo "bad overrides refused"
