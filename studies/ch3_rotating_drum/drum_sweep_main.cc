@@ -2,7 +2,7 @@
 // (drum_sweep.h): μ(I) over every flow field, μ against δθ in the creep layers, h_f and I_th
 // against the rotation speed (one command line; a trailing backslash would continue the comment):
 //   bazel run //studies/ch3_rotating_drum:drum_sweep --
-//       --runs=$PWD/out/sweep/drum_periodic_w02.59_ci.h5,$PWD/out/sweep/drum_periodic_w05.73_ci.h5,...
+//       --runs=$PWD/out/sweep/drum_periodic_w02.59_ci.h5,<the other run files, comma-separated>
 //       --output_prefix=$PWD/out/sweep/periodic_ci_sweep
 // Writes <prefix>.h5 (/results: the pooled fits; /metadata: the member runs),
 // <prefix>.members.csv, <prefix>.mu_i_points.csv, <prefix>.creep_points.csv,
@@ -25,7 +25,8 @@
 
 ABSL_FLAG(std::string, runs, "", "Comma-separated run files (.h5) of rotating_drum, each with "
                                  "its <run>.profiles.csv beside it.");
-ABSL_FLAG(std::string, output_prefix, "", "Output path prefix (absolute; its directory must exist).");
+ABSL_FLAG(std::string, output_prefix, "",
+          "Output path prefix (absolute; its directory must exist).");
 
 namespace granular {
 namespace {
@@ -46,9 +47,10 @@ constexpr ThesisValue kThesisFits[] = {{"mu_s", "mu_s", 0.4148, 0.0017},
 void PrintComparison(const DrumSweepAnalysis& sweep) {
   const auto& s = sweep.scalars;
   auto get = [&](const std::string& name) { return s.count(name) ? s.at(name) : std::nan(""); };
-  std::printf("\nthesis Fig. 3.5 against this sweep (%g members, %g mu(I) points, I = %.3g..%.3g)\n",
-              get("sweep_members"), get("mu_i_points"), get("mu_i_points_min_inertial_number"),
-              get("mu_i_points_max_inertial_number"));
+  std::printf(
+      "\nthesis Fig. 3.5 against this sweep (%g members, %g mu(I) points, I = %.3g..%.3g)\n",
+      get("sweep_members"), get("mu_i_points"), get("mu_i_points_min_inertial_number"),
+      get("mu_i_points_max_inertial_number"));
   std::printf("  %-22s %-20s %-20s\n", "quantity", "thesis", "sweep");
   for (const ThesisValue& t : kThesisFits) {
     std::printf("  %-22s %.4f +- %-11.4f %.4f +- %.4f\n", t.name, t.value, t.error,
@@ -115,7 +117,8 @@ void PrintSeedSpread(const DrumSweepAnalysis& sweep, const std::vector<DrumSweep
 absl::Status Run() {
   const std::string prefix = absl::GetFlag(FLAGS_output_prefix);
   if (prefix.empty()) return absl::InvalidArgumentError("--output_prefix is required");
-  std::vector<std::string> paths = absl::StrSplit(absl::GetFlag(FLAGS_runs), ',', absl::SkipEmpty());
+  std::vector<std::string> paths =
+      absl::StrSplit(absl::GetFlag(FLAGS_runs), ',', absl::SkipEmpty());
   if (paths.empty()) return absl::InvalidArgumentError("--runs: give at least one run file");
   std::vector<DrumSweepMember> members;
   for (const std::string& path : paths) {
@@ -156,7 +159,9 @@ absl::Status Run() {
     std::printf("  member %zu: %s (case %s)\n", m, members[m].label.c_str(),
                 members[m].case_label.c_str());
   }
-  for (const auto& [name, value] : sweep.scalars) std::printf("  %-48s %.6g\n", name.c_str(), value);
+  for (const auto& [name, value] : sweep.scalars) {
+    std::printf("  %-48s %.6g\n", name.c_str(), value);
+  }
   PrintComparison(sweep);
   PrintSeedSpread(sweep, members);
   std::printf("\n  wrote %s.h5 and %s.{members,mu_i_points,creep_points,fields}.csv\n",

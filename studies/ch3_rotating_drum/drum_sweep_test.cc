@@ -205,9 +205,11 @@ TEST(DrumSweepTest, RoundingInTheGridDepthsMovesNoRowAcrossALayer) {
 }
 
 TEST(DrumSweepTest, MembersWithoutLayersAreListedButGiveNoPoints) {
-  DrumSweepMember flat = SyntheticMember("drum_w10_mu0.4_w02.59_ci", 2.59, 8.0, 6.0, 0.4, 1, 0.6, 0);
+  DrumSweepMember flat =
+      SyntheticMember("drum_w10_mu0.4_w02.59_ci", 2.59, 8.0, 6.0, 0.4, 1, 0.6, 0);
   flat.scalars["layers_found"] = 0.0;
-  DrumSweepMember good = SyntheticMember("drum_w10_mu0.4_w05.73_ci", 5.73, 8.0, 6.0, 0.4, 1, 0.6, 0);
+  DrumSweepMember good =
+      SyntheticMember("drum_w10_mu0.4_w05.73_ci", 5.73, 8.0, 6.0, 0.4, 1, 0.6, 0);
   absl::StatusOr<DrumSweepAnalysis> sweep = AnalyseDrumSweep({flat, good});
   ASSERT_TRUE(sweep.ok()) << sweep.status();
   EXPECT_EQ(sweep->scalars.at("members_with_layers"), 1.0);
@@ -238,7 +240,8 @@ TEST(DrumSweepTest, ParsesTheStudyProfileTableAndNamesBadRows) {
   ASSERT_EQ(rows->size(), 3u);
   EXPECT_FALSE((*rows)[0].friction_ratio.has_value());
   EXPECT_EQ(*(*rows)[2].inertial_number, 0.05);
-  const absl::Status missing = ParseDrumProfiles("z_over_d,inertial_number\n0,1\n", "p.csv").status();
+  const absl::Status missing =
+      ParseDrumProfiles("z_over_d,inertial_number\n0,1\n", "p.csv").status();
   EXPECT_NE(missing.message().find("friction_ratio"), std::string::npos) << missing;
   const absl::Status order = ParseDrumProfiles(
       "z_over_d,inertial_number,friction_ratio,delta_theta_deg\n1,,,\n0,,,\n", "p.csv").status();
@@ -253,7 +256,8 @@ TEST(DrumSweepTest, LoadsARunFileAndItsProfileTable) {
   metadata.seed = 7;
   absl::StatusOr<RunWriter> writer = RunWriter::Create(run, metadata);
   ASSERT_TRUE(writer.ok()) << writer.status();
-  ASSERT_TRUE(writer->WriteScalarResults({{"paper_speed_deg_per_s", 11.23}, {"z_th_diameters", 9}}).ok());
+  ASSERT_TRUE(
+      writer->WriteScalarResults({{"paper_speed_deg_per_s", 11.23}, {"z_th_diameters", 9}}).ok());
   ASSERT_TRUE(writer->Finish().ok());
   // No profile table yet: the error names it.
   const absl::Status no_table = LoadDrumSweepMember(run).status();

@@ -122,7 +122,8 @@ def analyse(path, every):
             front.append(f)
             rear.append(r)
     rows = []
-    for label, ratios, mu_w in (("front plane", front, mu_front), ("rear glued beads", rear, mu_rear)):
+    walls = (("front plane", front, mu_front), ("rear glued beads", rear, mu_rear))
+    for label, ratios, mu_w in walls:
         rows.append((label, mu_w) + summarise(np.concatenate(ratios) if ratios else [], mu_w))
     return len(frames), rows
 

@@ -130,8 +130,9 @@ class WallTractionTest(unittest.TestCase):
         out = io.StringIO()
         with contextlib.redirect_stdout(out):
             wall_traction.main(["--every=1", self.path])
-        self.assertIn("front plane       mu_w 0.50:      9 contacts,  33.3 % sliding", out.getvalue())
-        self.assertIn("rear glued beads  mu_w 0.80:      6 contacts,  50.0 % sliding", out.getvalue())
+        printed = out.getvalue()
+        self.assertIn("front plane       mu_w 0.50:      9 contacts,  33.3 % sliding", printed)
+        self.assertIn("rear glued beads  mu_w 0.80:      6 contacts,  50.0 % sliding", printed)
         with self.assertRaises(SystemExit) as bad:
             wall_traction.main(["--every=0", self.path])
         self.assertIn("--every=0", str(bad.exception))
