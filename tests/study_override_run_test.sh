@@ -53,8 +53,28 @@ if not (first.startswith("# ") and "with --set=" + "seed=2" in first):
 for expected in ("seed: 2", "sliding_friction: 0.3", "duration_s: 0.01"):
     if expected not in text:
         sys.exit("the run file's config lacks %r" % expected)
+with open(out + "/stored.pbtxt", "w") as stored:
+    stored.write(text)
 print("overridden run = edited config's run over %d datasets; config kept with its overrides"
       % len(overridden))
+PY
+# The stored config alone reproduces the run (re-analysis and seed copies start from it).
+"$binary" --config="$out/stored.pbtxt" --output_dir="$out/stored" --threads=1 --quiet >/dev/null
+/usr/bin/python3 - "$out" <<'PY'
+import sys
+import h5py
+import numpy as np
+
+out = sys.argv[1]
+with h5py.File(out + "/set/tiny_collapse.h5", "r") as a, \
+        h5py.File(out + "/stored/tiny_collapse.h5", "r") as b:
+    names = []
+    a.visititems(lambda n, i: names.append(n) if isinstance(i, h5py.Dataset)
+                 and not n.startswith("metadata") else None)
+    for name in names:
+        if not np.array_equal(a[name][()], b[name][()]):
+            sys.exit("the stored config's run differs in %s" % name)
+print("the stored config reproduces the overridden run")
 PY
 
 # A bad override is refused with its field named, and nothing is written.
