@@ -1,11 +1,13 @@
 #include "granular/sim/study_override.h"
 
 #include <cctype>
+#include <cstdint>
 #include <memory>
 #include <optional>
 
 #include "absl/strings/escaping.h"
 #include "absl/strings/match.h"
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "google/protobuf/descriptor.h"
@@ -91,10 +93,10 @@ absl::StatusOr<Message*> SelectElement(Message& parent, const FieldDescriptor& f
   const Reflection& reflection = *parent.GetReflection();
   const int size = reflection.FieldSize(parent, &field);
   if (IsIndex(selector)) {
-    const long index = std::stol(selector);
-    if (index >= size) {
+    int64_t index = 0;
+    if (!absl::SimpleAtoi(selector, &index) || index >= size) {
       return absl::InvalidArgumentError(absl::StrCat(
-          where, ": index ", index, " is outside [0, ", size, ") (", field.name(), " has ", size,
+          where, ": index ", selector, " is outside [0, ", size, ") (", field.name(), " has ", size,
           " element", size == 1 ? "" : "s", ")"));
     }
     return reflection.MutableRepeatedMessage(&parent, &field, static_cast<int>(index));

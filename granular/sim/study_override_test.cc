@@ -110,6 +110,8 @@ TEST(StudyOverrideTest, BadOverridesAreRefusedWithWhatIsAllowed) {
                 {"slidng_friction", "contact.default_pair", "sliding_friction, rolling_friction"});
   ExpectRefused("seeed=3", {"Study has no field 'seeed'", "seed"});
   ExpectRefused("walls[2].material=x", {"index 2 is outside [0, 2)"});
+  ExpectRefused("walls[123456789012345678901234].material=x",
+                {"index 123456789012345678901234 is outside [0, 2)"});
   ExpectRefused("walls[rear].material=x", {"no element of walls is named 'rear'", "'mantle'",
                                             "'front'"});
   ExpectRefused("walls.material=x", {"walls is repeated", "walls[<index>]", "walls[<name>]"});

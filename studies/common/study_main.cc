@@ -40,7 +40,8 @@ ABSL_FLAG(std::vector<std::string>, set, {},
           "Overrides of config fields, path=value separated by commas, applied in order before "
           "validation, e.g. --set=seed=2,contact.default_pair.sliding_friction=0.3,"
           "walls[mantle].rotation.angular_speed_deg_per_s=9,analysis_parameters[key]=1 "
-          "(granular/sim/study_override.h). The run file keeps the overridden config.");
+          "(granular/sim/study_override.h; a value cannot hold a comma). The run file keeps the "
+          "overridden config.");
 ABSL_FLAG(bool, quiet, false, "No progress or summary on stderr.");
 ABSL_FLAG(bool, validate_only, false, "Validate the config and exit.");
 
