@@ -41,10 +41,12 @@ cc_test(
     ],
 )
 
-sh_test(
-    name = "study_determinism_test",
+# Shell tests that drive the column-collapse study binary on the tiny fixture: determinism
+# across thread counts, --set overrides, and restart after SIGKILL.
+[sh_test(
+    name = name,
     size = "medium",
-    srcs = ["study_determinism_test.sh"],
+    srcs = [name + ".sh"],
     args = [
         "$(rootpath //studies/appC_calibration:column_collapse)",
         "$(rootpath configs/tiny_collapse.pbtxt)",
@@ -53,35 +55,11 @@ sh_test(
         "configs/tiny_collapse.pbtxt",
         "//studies/appC_calibration:column_collapse",
     ],
-)
-
-sh_test(
-    name = "study_override_run_test",
-    size = "medium",
-    srcs = ["study_override_run_test.sh"],
-    args = [
-        "$(rootpath //studies/appC_calibration:column_collapse)",
-        "$(rootpath configs/tiny_collapse.pbtxt)",
-    ],
-    data = [
-        "configs/tiny_collapse.pbtxt",
-        "//studies/appC_calibration:column_collapse",
-    ],
-)
-
-sh_test(
-    name = "sigkill_restart_test",
-    size = "medium",
-    srcs = ["sigkill_restart_test.sh"],
-    args = [
-        "$(rootpath //studies/appC_calibration:column_collapse)",
-        "$(rootpath configs/tiny_collapse.pbtxt)",
-    ],
-    data = [
-        "configs/tiny_collapse.pbtxt",
-        "//studies/appC_calibration:column_collapse",
-    ],
-)
+) for name in [
+    "study_determinism_test",
+    "study_override_run_test",
+    "sigkill_restart_test",
+]]
 
 cc_test(
     name = "guard_test",
