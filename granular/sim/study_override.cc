@@ -192,13 +192,13 @@ absl::Status Apply(const std::string& assignment, Message& root) {
   const std::string value = assignment.substr(equals + 1);
   ASSIGN_OR_RETURN(std::vector<Segment> segments, SplitPath(path));
 
+  const std::string where = absl::StrCat("override ", path);
   Message* message = &root;
   std::string walked;
   for (size_t s = 0; s < segments.size(); ++s) {
     const Segment& segment = segments[s];
     const bool last = s + 1 == segments.size();
     const Descriptor& type = *message->GetDescriptor();
-    const std::string where = absl::StrCat("override ", path);
     const FieldDescriptor* field = type.FindFieldByName(segment.field);
     if (field == nullptr) {
       return absl::InvalidArgumentError(absl::StrCat(
