@@ -42,7 +42,7 @@ cc_test(
 )
 
 # Shell tests that drive the column-collapse study binary on the tiny fixture: determinism
-# across thread counts, --set overrides, and restart after SIGKILL.
+# across thread counts, --set overrides, restart after SIGKILL, and a lengthened restart.
 [sh_test(
     name = name,
     size = "medium",
@@ -59,6 +59,7 @@ cc_test(
     "study_determinism_test",
     "study_override_run_test",
     "sigkill_restart_test",
+    "lengthen_restart_test",
 ]]
 
 cc_test(

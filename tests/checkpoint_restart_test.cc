@@ -1,5 +1,7 @@
 // A run stopped after a checkpoint and restarted from it ends bit-identical to a run that was
-// never interrupted (the stop happens between checkpoints, as a SIGKILL would).
+// never interrupted (the stop happens between checkpoints, as a SIGKILL would); a finished run
+// whose last stage is lengthened continues from its last checkpoint into the same bits as a
+// fresh run of the longer config.
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -14,6 +16,28 @@ namespace {
 template <typename T>
 bool SameBytes(const std::vector<T>& a, const std::vector<T>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), sizeof(T) * a.size()) == 0;
+}
+
+// Every frame's particles and contacts, the time series and the stage records, byte for byte.
+void ExpectSameRun(const RunRecord& restarted, const RunRecord& uninterrupted) {
+  ASSERT_EQ(restarted.frames.size(), uninterrupted.frames.size());
+  for (size_t f = 0; f < restarted.frames.size(); ++f) {
+    const Snapshot& a = restarted.frames[f];
+    const Snapshot& b = uninterrupted.frames[f];
+    EXPECT_EQ(a.step, b.step);
+    EXPECT_TRUE(SameBytes(a.particles.positions, b.particles.positions)) << "frame " << f;
+    EXPECT_TRUE(SameBytes(a.particles.velocities, b.particles.velocities)) << "frame " << f;
+    EXPECT_TRUE(SameBytes(a.particles.angular_velocities, b.particles.angular_velocities));
+    EXPECT_TRUE(SameBytes(a.contacts.normal_forces, b.contacts.normal_forces)) << "frame " << f;
+    EXPECT_TRUE(SameBytes(a.contacts.tangential_forces, b.contacts.tangential_forces));
+  }
+  EXPECT_TRUE(SameBytes(restarted.time_series.times, uninterrupted.time_series.times));
+  EXPECT_TRUE(SameBytes(restarted.stage_start_times_s, uninterrupted.stage_start_times_s));
+  EXPECT_EQ(restarted.stage_end_reasons, uninterrupted.stage_end_reasons);
+  ASSERT_EQ(restarted.time_series.samples.size(), uninterrupted.time_series.samples.size());
+  for (size_t k = 0; k < restarted.time_series.samples.size(); ++k) {
+    EXPECT_TRUE(SameBytes(restarted.time_series.samples[k], uninterrupted.time_series.samples[k]));
+  }
 }
 
 TEST(CheckpointRestartTest, RestartedRunIsBitIdentical) {
@@ -40,25 +64,8 @@ TEST(CheckpointRestartTest, RestartedRunIsBitIdentical) {
   auto restarted = RunStudy(*study, options);
   ASSERT_TRUE(restarted.ok()) << restarted.status();
 
-  ASSERT_EQ(restarted->frames.size(), uninterrupted->frames.size());
-  for (size_t f = 0; f < restarted->frames.size(); ++f) {
-    const Snapshot& a = restarted->frames[f];
-    const Snapshot& b = uninterrupted->frames[f];
-    EXPECT_EQ(a.step, b.step);
-    EXPECT_TRUE(SameBytes(a.particles.positions, b.particles.positions)) << "frame " << f;
-    EXPECT_TRUE(SameBytes(a.particles.velocities, b.particles.velocities)) << "frame " << f;
-    EXPECT_TRUE(SameBytes(a.particles.angular_velocities, b.particles.angular_velocities));
-    EXPECT_TRUE(SameBytes(a.contacts.normal_forces, b.contacts.normal_forces)) << "frame " << f;
-    EXPECT_TRUE(SameBytes(a.contacts.tangential_forces, b.contacts.tangential_forces));
-  }
-  EXPECT_TRUE(SameBytes(restarted->time_series.times, uninterrupted->time_series.times));
-  EXPECT_TRUE(SameBytes(restarted->stage_start_times_s, uninterrupted->stage_start_times_s));
-  EXPECT_EQ(restarted->stage_end_reasons, uninterrupted->stage_end_reasons);
+  ExpectSameRun(*restarted, *uninterrupted);
   EXPECT_EQ(uninterrupted->stage_end_reasons, (std::vector<std::string>{"duration", "duration"}));
-  ASSERT_EQ(restarted->time_series.samples.size(), uninterrupted->time_series.samples.size());
-  for (size_t k = 0; k < restarted->time_series.samples.size(); ++k) {
-    EXPECT_TRUE(SameBytes(restarted->time_series.samples[k], uninterrupted->time_series.samples[k]));
-  }
 }
 
 TEST(CheckpointRestartTest, RefusesCheckpointOfAnotherConfig) {
@@ -77,6 +84,41 @@ TEST(CheckpointRestartTest, RefusesCheckpointOfAnotherConfig) {
   const auto restarted = RunStudy(*study, options);
   ASSERT_FALSE(restarted.ok());
   EXPECT_NE(restarted.status().message().find("different config"), std::string::npos);
+}
+
+TEST(CheckpointRestartTest, LengthenedLastStageContinuesLikeAFreshRun) {
+  auto short_run = LoadStudy("tests/configs/tiny_collapse.pbtxt");
+  ASSERT_TRUE(short_run.ok()) << short_run.status();
+  proto::Study long_run = *short_run;
+  const int last = long_run.stages_size() - 1;
+  long_run.mutable_stages(last)->set_duration_s(1.5 * short_run->stages(last).duration_s());
+
+  RunOptions options;
+  options.base_dir = "tests/configs";
+  options.quiet = true;
+  auto fresh = RunStudy(long_run, options);
+  ASSERT_TRUE(fresh.ok()) << fresh.status();
+
+  // The short run ends between checkpoints, so the restart repeats the steps after its last one.
+  options.checkpoint_path = std::string(std::getenv("TEST_TMPDIR")) + "/lengthen.ckpt";
+  auto finished = RunStudy(*short_run, options);
+  ASSERT_TRUE(finished.ok()) << finished.status();
+  ASSERT_NE(finished->steps % short_run->output().checkpoint_interval_steps(), 0);
+  ASSERT_LT(finished->steps, fresh->steps);
+
+  options.restart = true;
+  auto lengthened = RunStudy(long_run, options);
+  ASSERT_TRUE(lengthened.ok()) << lengthened.status();
+  ASSERT_EQ(lengthened->steps, fresh->steps);
+  ExpectSameRun(*lengthened, *fresh);
+
+  // Shortened to end before the checkpoint it restarts from: refused, naming the stage.
+  proto::Study too_short = *short_run;
+  too_short.mutable_stages(last)->set_duration_s(1e-4);
+  const auto refused = RunStudy(too_short, options);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.status().message().find("stages[collapse].duration_s"), std::string::npos)
+      << refused.status().message();
 }
 
 }  // namespace

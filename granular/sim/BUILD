@@ -160,6 +160,29 @@ cc_library(
 )
 
 cc_library(
+    name = "restart_config",
+    srcs = ["restart_config.cc"],
+    hdrs = ["restart_config.h"],
+    deps = [
+        "//proto:granular_cc_proto",
+        "@system_libs//:absl",
+        "@system_libs//:protobuf",
+    ],
+)
+
+cc_test(
+    name = "restart_config_test",
+    size = "small",
+    srcs = ["restart_config_test.cc"],
+    deps = [
+        ":restart_config",
+        ":study_config",
+        "//proto:granular_cc_proto",
+        "@system_libs//:gtest_main",
+    ],
+)
+
+cc_library(
     name = "study_runner",
     srcs = ["study_runner.cc"],
     hdrs = ["study_runner.h"],
@@ -167,6 +190,7 @@ cc_library(
         ":build_system",
         ":checkpoint",
         ":proto_vector",
+        ":restart_config",
         ":steady_window",
         "//granular/common:status_macros",
         "//granular/io:run_metadata",

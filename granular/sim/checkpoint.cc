@@ -149,10 +149,10 @@ bool GetSnapshot(ByteReader& in, Snapshot& s) {
          in.GetVector(c.branch_vectors);
 }
 
-absl::Status WriteCheckpointFile(const std::string& path, const std::string& config_fingerprint,
+absl::Status WriteCheckpointFile(const std::string& path, const std::string& config_text,
                                  const std::vector<char>& payload) {
   ByteWriter header;
-  header.PutString(config_fingerprint);
+  header.PutString(config_text);
   const absl::Status written = WriteFileAtomically(
       path, {absl::string_view(kMagic, sizeof(kMagic)),
              absl::string_view(header.bytes().data(), header.bytes().size()),
@@ -161,8 +161,7 @@ absl::Status WriteCheckpointFile(const std::string& path, const std::string& con
   return absl::Status(written.code(), absl::StrCat("checkpoint: ", written.message()));
 }
 
-absl::StatusOr<std::vector<char>> ReadCheckpointFile(const std::string& path,
-                                                     const std::string& config_fingerprint) {
+absl::StatusOr<CheckpointFile> ReadCheckpointFile(const std::string& path) {
   std::ifstream file(path, std::ios::binary);
   if (!file) return absl::NotFoundError(absl::StrCat("no checkpoint at '", path, "'"));
   std::vector<char> bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
@@ -171,16 +170,13 @@ absl::StatusOr<std::vector<char>> ReadCheckpointFile(const std::string& path,
   }
   std::vector<char> rest(bytes.begin() + sizeof(kMagic), bytes.end());
   ByteReader reader(rest);
-  std::string fingerprint;
-  if (!reader.GetString(fingerprint)) {
+  CheckpointFile checkpoint;
+  if (!reader.GetString(checkpoint.config_text)) {
     return absl::DataLossError(absl::StrCat("checkpoint '", path, "' is truncated"));
   }
-  if (fingerprint != config_fingerprint) {
-    return absl::FailedPreconditionError(absl::StrCat(
-        "checkpoint '", path, "' was written for a different config; refusing to restart"));
-  }
-  const size_t header_size = sizeof(uint64_t) + fingerprint.size();
-  return std::vector<char>(rest.begin() + header_size, rest.end());
+  const size_t header_size = sizeof(uint64_t) + checkpoint.config_text.size();
+  checkpoint.payload.assign(rest.begin() + header_size, rest.end());
+  return checkpoint;
 }
 
 }  // namespace granular

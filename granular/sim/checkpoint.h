@@ -83,11 +83,17 @@ bool GetSystemState(ByteReader& in, SystemState& state);
 void PutSnapshot(const Snapshot& snapshot, ByteWriter& out);
 bool GetSnapshot(ByteReader& in, Snapshot& snapshot);
 
-// Writes `payload` atomically; `config_fingerprint` ties the checkpoint to its config.
-absl::Status WriteCheckpointFile(const std::string& path, const std::string& config_fingerprint,
+// Writes `payload` atomically after the config's text, which ties the checkpoint to its config.
+absl::Status WriteCheckpointFile(const std::string& path, const std::string& config_text,
                                  const std::vector<char>& payload);
-absl::StatusOr<std::vector<char>> ReadCheckpointFile(const std::string& path,
-                                                     const std::string& config_fingerprint);
+
+struct CheckpointFile {
+  std::string config_text;  // the text WriteCheckpointFile was given
+  std::vector<char> payload;
+};
+// Reads a checkpoint without judging its config: whether a run may continue from it is the
+// caller's rule (CheckRestartConfig in restart_config.h).
+absl::StatusOr<CheckpointFile> ReadCheckpointFile(const std::string& path);
 
 }  // namespace granular
 

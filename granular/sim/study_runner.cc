@@ -13,6 +13,7 @@
 #include "granular/common/status_macros.h"
 #include "granular/sim/checkpoint.h"
 #include "granular/sim/proto_vector.h"
+#include "granular/sim/restart_config.h"
 #include "granular/sim/steady_window.h"
 
 namespace granular {
@@ -31,7 +32,7 @@ struct RunnerState {
   int64_t stage_start_step = 0;
 };
 
-std::string Fingerprint(const proto::Study& study) {
+std::string ConfigText(const proto::Study& study) {
   std::string text;
   google::protobuf::TextFormat::PrintToString(study, &text);
   return text;
@@ -124,9 +125,7 @@ absl::StatusOr<RunRecord> RunStudy(const proto::Study& study, const RunOptions& 
   const double dt = built.info.time_step;
 
   std::vector<int64_t> stage_steps;
-  for (const proto::Stage& stage : study.stages()) {
-    stage_steps.push_back(std::max<int64_t>(1, std::llround(stage.duration_s() / dt)));
-  }
+  for (const proto::Stage& stage : study.stages()) stage_steps.push_back(StageStepCount(stage, dt));
   int64_t planned_steps = 0;
   for (int64_t n : stage_steps) planned_steps += n;
   const int64_t frame_every =
@@ -149,7 +148,7 @@ absl::StatusOr<RunRecord> RunStudy(const proto::Study& study, const RunOptions& 
                               "center_of_mass_x_m", "center_of_mass_y_m", "center_of_mass_z_m",
                               "contact_count", "max_speed_m_per_s"};
   RunnerState runner;
-  const std::string fingerprint = Fingerprint(study);
+  const std::string config_text = ConfigText(study);
 
   auto start_stage = [&](int32_t stage) {
     for (const std::string& name : study.stages(stage).remove_walls()) {
@@ -160,9 +159,8 @@ absl::StatusOr<RunRecord> RunStudy(const proto::Study& study, const RunOptions& 
   };
 
   if (options.restart) {
-    ASSIGN_OR_RETURN(std::vector<char> payload,
-                     ReadCheckpointFile(options.checkpoint_path, fingerprint));
-    ByteReader in(payload);
+    ASSIGN_OR_RETURN(const CheckpointFile checkpoint, ReadCheckpointFile(options.checkpoint_path));
+    ByteReader in(checkpoint.payload);
     SystemState state;
     uint64_t frame_count = 0;
     bool ok = GetSystemState(in, state) && in.Get(runner.stage) &&
@@ -188,6 +186,27 @@ absl::StatusOr<RunRecord> RunStudy(const proto::Study& study, const RunOptions& 
           absl::StrCat("checkpoint '", options.checkpoint_path, "' is corrupt"));
     }
     system.Restore(state);
+    if (checkpoint.config_text != config_text) {
+      proto::Study written;
+      if (!google::protobuf::TextFormat::ParseFromString(checkpoint.config_text, &written)) {
+        return absl::DataLossError(absl::StrCat("checkpoint '", options.checkpoint_path,
+                                                "': its config does not parse"));
+      }
+      const CheckpointPosition position{runner.stage,
+                                        system.step_count() - runner.stage_start_step, dt};
+      const absl::StatusOr<std::vector<std::string>> changes =
+          CheckRestartConfig(written, study, position);
+      if (!changes.ok()) {
+        return absl::Status(changes.status().code(),
+                            absl::StrCat("checkpoint '", options.checkpoint_path, "': ",
+                                         changes.status().message(), "; refusing to restart"));
+      }
+      if (!options.quiet) {
+        for (const std::string& change : *changes) {
+          std::fprintf(stderr, "restart at t = %.6g s: %s\n", system.time(), change.c_str());
+        }
+      }
+    }
   } else {
     system.Initialize();
     start_stage(0);
@@ -215,12 +234,13 @@ absl::StatusOr<RunRecord> RunStudy(const proto::Study& study, const RunOptions& 
     out.PutVector(record.stage_start_times_s);
     out.Put<uint64_t>(record.stage_end_reasons.size());
     for (const std::string& reason : record.stage_end_reasons) out.PutString(reason);
-    return WriteCheckpointFile(options.checkpoint_path, fingerprint, out.bytes());
+    return WriteCheckpointFile(options.checkpoint_path, config_text, out.bytes());
   };
 
   const bool terminal = !options.quiet && isatty(STDERR_FILENO);
   const bool progress = !options.quiet;
-  const double progress_interval = terminal ? kProgressIntervalSeconds : kLogProgressIntervalSeconds;
+  const double progress_interval =
+      terminal ? kProgressIntervalSeconds : kLogProgressIntervalSeconds;
   const Clock::time_point started = Clock::now();
   Clock::time_point last_report = started;
   const int64_t first_step = system.step_count();
@@ -322,8 +342,9 @@ absl::StatusOr<RunRecord> RunStudy(const proto::Study& study, const RunOptions& 
           std::fprintf(stderr,
                        "%s[%s] t = %.4f s  step %lld/%s%lld  %.3g steps/s  %.3g particle-steps/s  "
                        "ETA %s%s   %s",
-                       terminal ? "\r" : "", stage.name().c_str(), system.time(), static_cast<long long>(step),
-                       may_stop_early ? "≤" : "", static_cast<long long>(eta_total_steps), rate,
+                       terminal ? "\r" : "", stage.name().c_str(), system.time(),
+                       static_cast<long long>(step), may_stop_early ? "≤" : "",
+                       static_cast<long long>(eta_total_steps), rate,
                        rate * system.particles().size(), may_stop_early ? "≤ " : "",
                        FormatDuration(std::max(0.0, eta)).c_str(), terminal ? "" : "\n");
           std::fflush(stderr);

@@ -30,7 +30,11 @@ ABSL_FLAG(int, threads, 0, "OpenMP threads (0 = config or machine default). Outp
                            "depend on it.");
 ABSL_FLAG(std::string, checkpoint, "", "Checkpoint file (written every "
                                        "output.checkpoint_interval_steps steps).");
-ABSL_FLAG(bool, restart, false, "Continue from --checkpoint.");
+ABSL_FLAG(bool, restart, false,
+          "Continue from --checkpoint. The config (with its --set) must be the one the "
+          "checkpoint was written for, except output.path and the duration_s of stages the "
+          "checkpoint has not finished: a finished run's sampling is lengthened by restarting "
+          "it from its last checkpoint with --set=stages[sample].duration_s=<longer>.");
 ABSL_FLAG(std::string, golden, "", "Golden file to compare the observables with; exit 1 if any "
                                    "is out of tolerance.");
 ABSL_FLAG(std::string, write_golden, "",
