@@ -335,12 +335,17 @@ absl::StatusOr<proto::Study> ParseStudy(const std::string& text, const std::stri
   return study;
 }
 
-absl::StatusOr<proto::Study> LoadStudy(const std::string& path) {
+absl::StatusOr<std::string> ReadStudyText(const std::string& path) {
   std::ifstream file(path);
   if (!file) return absl::NotFoundError(absl::StrCat("cannot open study config '", path, "'"));
   std::stringstream buffer;
   buffer << file.rdbuf();
-  return ParseStudy(buffer.str(), path);
+  return buffer.str();
+}
+
+absl::StatusOr<proto::Study> LoadStudy(const std::string& path) {
+  ASSIGN_OR_RETURN(const std::string text, ReadStudyText(path));
+  return ParseStudy(text, path);
 }
 
 absl::Status ValidateStudy(const proto::Study& study) {

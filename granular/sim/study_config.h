@@ -15,6 +15,8 @@ namespace granular {
 
 // Parses text-format `text` (unknown fields and syntax errors are errors naming line:column).
 absl::StatusOr<proto::Study> ParseStudy(const std::string& text, const std::string& source_name);
+// The file's text, for a caller that keeps it (a run file stores the config it ran).
+absl::StatusOr<std::string> ReadStudyText(const std::string& path);
 absl::StatusOr<proto::Study> LoadStudy(const std::string& path);
 
 // Checks ranges and cross-references. Does not check the time step against the contact law's

@@ -2,8 +2,6 @@
 
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
-#include <sstream>
 #include <vector>
 
 #include "absl/flags/flag.h"
@@ -52,12 +50,6 @@ ABSL_FLAG(bool, validate_only, false, "Validate the config and exit.");
 namespace granular {
 namespace {
 
-std::string ReadFile(const std::string& path) {
-  std::ifstream file(path);
-  std::stringstream buffer;
-  buffer << file.rdbuf();
-  return buffer.str();
-}
 
 std::string DirectoryOf(const std::string& path) {
   const size_t slash = path.rfind('/');
@@ -104,7 +96,9 @@ absl::Status Run(const StudyDefinition& definition) {
   const std::string config_path =
       absl::GetFlag(FLAGS_config).empty() ? definition.default_config : absl::GetFlag(FLAGS_config);
   const std::vector<std::string> overrides = absl::GetFlag(FLAGS_set);
-  ASSIGN_OR_RETURN(proto::Study study, LoadStudy(config_path));
+  // Read once: the run file stores this text, so it must be the text that was parsed.
+  ASSIGN_OR_RETURN(const std::string file_text, ReadStudyText(config_path));
+  ASSIGN_OR_RETURN(proto::Study study, ParseStudy(file_text, config_path));
   RETURN_IF_ERROR(ApplyOverrides(overrides, study));
   const std::string override_note =
       overrides.empty() ? "" : absl::StrCat(" with --set=", absl::StrJoin(overrides, ","));
@@ -119,7 +113,7 @@ absl::Status Run(const StudyDefinition& definition) {
     return absl::OkStatus();
   }
   const std::string config_text = overrides.empty()
-                                      ? ReadFile(config_path)
+                                      ? file_text
                                       : OverriddenConfigText(config_path, override_note, study);
 
   std::string output_dir = absl::GetFlag(FLAGS_output_dir);
