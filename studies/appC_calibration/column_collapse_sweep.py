@@ -8,10 +8,13 @@ with the measured 13.87 deg +- 0.576 deg band.
         [--config=studies/appC_calibration/configs/column_collapse_paper.pbtxt] [--jobs=2]
 
 parameter: rolling_friction (mu_r, Fig. C.1(d)), sliding_friction (mu_p, Fig. C.1(b)) or
-restitution (e, Fig. C.1(c)); each is a field of the config's `default_pair`. Every point is a
-full run of the column_collapse study binary (its own observables, so the table is what the
-study itself reports); runs whose result file exists are not repeated. Cost per run: see the
-study README (ci ~15 s, paper ~12 core-minutes).
+restitution (e, Fig. C.1(c)), each a field of the config's `default_pair`; or any numeric field
+as a --set path (e.g. particles[0].sizes.standard_deviation_m).
+--set=path=value,... fixes other fields for every point (e.g. the restitution sweep at
+--set=contact.default_pair.rolling_friction=0). Each value is validated by the study binary
+before any run. Every point is a full run of the column_collapse study binary (its own
+observables, so the table is what the study itself reports); runs whose result file exists are
+not repeated. Cost per run: see the study README (ci ~15 s, paper ~12 core-minutes).
 """
 import argparse
 import concurrent.futures
@@ -22,7 +25,8 @@ import re
 import subprocess
 import sys
 
-# field of default_pair -> (symbol, thesis figure, allowed (low, high], axis label)
+# The thesis's three sweeps by short name: field of default_pair -> (symbol, thesis figure,
+# allowed (low, high], axis label). Any other parameter is a --set path, ranged by the engine.
 PARAMETERS = {
     "rolling_friction": ("mu_r", "C.1(d)", (0.0, 1.0), r"$\mu_r$"),
     "sliding_friction": ("mu_p", "C.1(b)", (0.0, 2.0), r"$\mu_p$"),
@@ -36,12 +40,35 @@ def fail(message):
     sys.exit(2)
 
 
-def overrides(parameter, value, seed, output_path):
-    """The study binary's --set for one point: the config is parsed and changed by the engine
-    (granular/sim/study_override.h), so its layout does not matter and the run file keeps the
-    config that ran."""
-    return "--set=" + ",".join(["contact.default_pair.%s=%.10g" % (parameter, value),
-                                "seed=%d" % seed, "output.path=%s" % output_path])
+def field_path(parameter):
+    """A short name is a field of the config's default_pair; anything else is already a path."""
+    return "contact.default_pair." + parameter if parameter in PARAMETERS else parameter
+
+
+def file_stem(parameter):
+    """The parameter as a file-name part: a path's brackets and dots become underscores."""
+    return re.sub(r"[^A-Za-z0-9_-]+", "_", parameter).strip("_")
+
+
+def overrides(parameter, value, seed, output_path, fixed=()):
+    """The study binary's --set for one point: the fixed overrides, then the swept value, seed
+    and output (a later one wins on the same field). The config is parsed and changed by the
+    engine (granular/sim/study_override.h), so its layout does not matter and the run file keeps
+    the config that ran."""
+    return "--set=" + ",".join(list(fixed) + ["%s=%.10g" % (field_path(parameter), value),
+                                              "seed=%d" % seed, "output.path=%s" % output_path])
+
+
+def check_value(binary, config_path, parameter, value, fixed):
+    """The engine's verdict on one swept value (its range checks, the path's existence): None
+    when valid, else its error line."""
+    done = subprocess.run([binary, "--config=" + config_path, "--validate_only",
+                           overrides(parameter, value, 1, "validate.h5", fixed)],
+                          capture_output=True, text=True)
+    if done.returncode == 0:
+        return None
+    lines = [line.strip() for line in (done.stderr + done.stdout).splitlines() if line.strip()]
+    return lines[-1] if lines else "exit %d" % done.returncode
 
 
 def read_results(log_path):
@@ -83,8 +110,8 @@ def summarize(values, results):
     return rows
 
 
-def run_point(binary, work_dir, config_path, parameter, value, seed):
-    stem = "%s_%g_seed%d" % (parameter, value, seed)
+def run_point(binary, work_dir, config_path, parameter, value, seed, fixed=()):
+    stem = "%s_%g_seed%d" % (file_stem(parameter), value, seed)
     log_path = os.path.join(work_dir, stem + ".log")
     if os.path.exists(log_path):
         values = read_results(log_path)
@@ -92,7 +119,7 @@ def run_point(binary, work_dir, config_path, parameter, value, seed):
             return value, seed, values
     with open(log_path + ".tmp", "w") as log:
         status = subprocess.call([binary, "--config=" + config_path,
-                                  overrides(parameter, value, seed, stem + ".h5"),
+                                  overrides(parameter, value, seed, stem + ".h5", fixed),
                                   "--output_dir=" + work_dir, "--threads=1"],
                                  stdout=log, stderr=subprocess.STDOUT)
     if status != 0:
@@ -109,8 +136,11 @@ def main():
     here = os.path.dirname(os.path.abspath(__file__))
     workspace = os.environ.get("BUILD_WORKSPACE_DIRECTORY", os.getcwd())
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--parameter", required=True, choices=sorted(PARAMETERS))
+    parser.add_argument("--parameter", required=True,
+                        help="%s, or a --set field path" % ", ".join(sorted(PARAMETERS)))
     parser.add_argument("--values", required=True, help="comma-separated values")
+    parser.add_argument("--set", default="", dest="fixed",
+                        help="path=value,... held fixed at every point")
     parser.add_argument("--seeds", default="1", help="comma-separated seeds (default 1)")
     parser.add_argument("--config",
                         default="studies/appC_calibration/configs/column_collapse_paper.pbtxt")
@@ -119,7 +149,9 @@ def main():
     parser.add_argument("--jobs", type=int, default=1, help="runs side by side (one thread each)")
     args = parser.parse_args()
 
-    symbol, figure, (low, high), axis_label = PARAMETERS[args.parameter]
+    symbol, figure, (low, high), axis_label = PARAMETERS.get(
+        args.parameter, (args.parameter, None, (-math.inf, math.inf), args.parameter))
+    fixed = [item for item in args.fixed.split(",") if item]
     try:
         values = [float(v) for v in args.values.split(",")]
         seeds = [int(s) for s in args.seeds.split(",")]
@@ -134,14 +166,20 @@ def main():
     work_dir = os.path.join(workspace, args.output_dir)
     if not os.path.isfile(config_path):
         fail("--config: no file %s" % config_path)
+    for value in values:
+        error = check_value(args.binary, config_path, args.parameter, value, fixed)
+        if error is not None:
+            fail("--values: %s = %g refused by the study: %s" % (field_path(args.parameter),
+                                                                  value, error))
     os.makedirs(work_dir, exist_ok=True)
 
     with concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
-        futures = [pool.submit(run_point, args.binary, work_dir, config_path, args.parameter, v, s)
+        futures = [pool.submit(run_point, args.binary, work_dir, config_path, args.parameter, v, s,
+                               fixed)
                    for v in values for s in seeds]
         results = [f.result() for f in futures]
 
-    table_path = os.path.join(work_dir, "%s_sweep.csv" % args.parameter)
+    table_path = os.path.join(work_dir, "%s_sweep.csv" % file_stem(args.parameter))
     for value, seed, r in results:
         if "error" in r:
             print("%s = %g seed %d failed: %s" % (args.parameter, value, seed, r["error"]))
@@ -156,14 +194,16 @@ def main():
                              "%.3f" % row["lower_half"], "%.3f" % row["upper_half"]])
     os.replace(table_path + ".tmp", table_path)
 
-    print("thesis Fig. %s: theta_r against %s (%s), measured %.2f +- %.3f deg" %
-          (figure, symbol, os.path.basename(args.config), MEASURED_DEG, MEASURED_SD_DEG))
-    print("%10s %5s %12s %10s %7s %11s %11s" % (symbol, "runs", "theta_r_deg", "sd_deg", "failed",
-                                                  "lower_half", "upper_half"))
+    print("%stheta_r against %s (%s%s), measured %.2f +- %.3f deg" %
+          ("thesis Fig. %s: " % figure if figure else "", symbol, os.path.basename(args.config),
+           " with --set=" + ",".join(fixed) if fixed else "", MEASURED_DEG, MEASURED_SD_DEG))
+    width = max(10, len(symbol))  # a field path is longer than a symbol
+    print("%*s %5s %12s %10s %7s %11s %11s" % (width, symbol, "runs", "theta_r_deg", "sd_deg",
+                                                 "failed", "lower_half", "upper_half"))
     for row in rows:
-        print("%10g %5d %12.2f %10.2f %7d %11.2f %11.2f" % (
-            row["value"], row["runs"], row["mean"], row["sd"], row["failed"], row["lower_half"],
-            row["upper_half"]))
+        print("%*g %5d %12.2f %10.2f %7d %11.2f %11.2f" % (
+            width, row["value"], row["runs"], row["mean"], row["sd"], row["failed"],
+            row["lower_half"], row["upper_half"]))
     print("wrote %s" % table_path)
 
     try:
@@ -191,7 +231,7 @@ def main():
     ax.set_ylabel(r"$\theta_r$ [deg]")
     ax.legend(frameon=False, fontsize=8)
     fig.tight_layout()
-    figure_path = os.path.join(work_dir, "%s_sweep.png" % args.parameter)
+    figure_path = os.path.join(work_dir, "%s_sweep.png" % file_stem(args.parameter))
     fig.savefig(figure_path + ".tmp.png", dpi=150)
     os.replace(figure_path + ".tmp.png", figure_path)
     print("wrote %s" % figure_path)

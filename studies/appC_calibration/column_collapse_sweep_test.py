@@ -1,6 +1,6 @@
 #!/usr/bin/python3
-"""The sweep's overrides reach the study binary, which accepts each parameter and refuses a
-misspelt one; the summary table's rows."""
+"""The sweep's overrides reach the study binary, which accepts each parameter, a field path and
+fixed overrides, and refuses a misspelt or out-of-range one; the summary table's rows."""
 import os
 import subprocess
 import sys
@@ -38,6 +38,26 @@ class OverridesTest(unittest.TestCase):
         self.assertNotEqual(done.returncode, 0)
         self.assertIn("rolling_fricton", done.stderr)
 
+    def test_fixed_overrides_come_first_and_a_path_is_kept(self):
+        self.assertEqual(
+            sweep.overrides("particles[0].sizes.standard_deviation_m", 5e-05, 2, "y.h5",
+                            ["contact.default_pair.rolling_friction=0"]),
+            "--set=contact.default_pair.rolling_friction=0,"
+            "particles[0].sizes.standard_deviation_m=5e-05,seed=2,output.path=y.h5")
+        self.assertEqual(sweep.file_stem("particles[0].sizes.standard_deviation_m"),
+                         "particles_0_sizes_standard_deviation_m")
+        self.assertEqual(sweep.file_stem("restitution"), "restitution")
+
+    def test_the_engine_judges_a_path_value_before_any_run(self):
+        path = "particles[0].sizes.standard_deviation_m"
+        fixed = ["contact.default_pair.rolling_friction=0"]
+        self.assertIsNone(sweep.check_value(BINARY, CONFIG, path, 5e-05, fixed))
+        error = sweep.check_value(BINARY, CONFIG, path, -1.0, fixed)
+        self.assertIsNotNone(error)
+        self.assertIn("standard_deviation_m", error)
+        error = sweep.check_value(BINARY, CONFIG, "particles[0].sizes.sd_m", 1.0, fixed)
+        self.assertIn("sd_m", error)
+
     def test_run_point_passes_the_overrides_and_reads_the_summary(self):
         work = os.path.join(TMP, "run_point")
         os.makedirs(work, exist_ok=True)
@@ -54,6 +74,11 @@ class OverridesTest(unittest.TestCase):
         self.assertIn("--set=contact.default_pair.restitution=0.5,seed=4,"
                       "output.path=restitution_0.5_seed4.h5", passed)
         self.assertIn("--output_dir=" + work, passed)
+        sweep.run_point(fake, work, CONFIG, "walls[plate].friction", 0.3, 1, ["seed=9"])
+        with open(os.path.join(work, "args")) as args:
+            passed = args.read().split()
+        self.assertIn("--set=seed=9,walls[plate].friction=0.3,seed=1,"
+                      "output.path=walls_plate_friction_0.3_seed1.h5", passed)
 
 
 class SummaryTest(unittest.TestCase):
