@@ -50,7 +50,6 @@ ABSL_FLAG(bool, validate_only, false, "Validate the config and exit.");
 namespace granular {
 namespace {
 
-
 std::string DirectoryOf(const std::string& path) {
   const size_t slash = path.rfind('/');
   return slash == std::string::npos ? "." : path.substr(0, slash);
