@@ -156,6 +156,32 @@ absl::StatusOr<double> InterpolateProfile(const DepthProfile& profile, double de
   return std::exp(std::log(a) + t * (std::log(b) - std::log(a)));
 }
 
+absl::StatusOr<std::optional<double>> DepthFallingBelow(const DepthProfile& profile, double from,
+                                                        double level) {
+  if (!(level > 0.0)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("DepthFallingBelow: level must be > 0, got ", level));
+  }
+  const absl::StatusOr<double> at_from = InterpolateProfile(profile, from, /*logarithmic=*/true);
+  if (!at_from.ok()) return at_from.status();
+  if (*at_from < level) return std::optional<double>(from);
+  double z_above = from, value_above = *at_from;
+  for (size_t k = 0; k < profile.depth.size(); ++k) {
+    if (profile.depth[k] <= from) continue;
+    const double value = profile.value[k];
+    if (!(value > 0.0)) {
+      return absl::InvalidArgumentError("DepthFallingBelow: the profile needs positive values");
+    }
+    if (value < level) {
+      const double t = std::log(value_above / level) / std::log(value_above / value);
+      return std::optional<double>(z_above + t * (profile.depth[k] - z_above));
+    }
+    z_above = profile.depth[k];
+    value_above = value;
+  }
+  return std::optional<double>();
+}
+
 absl::StatusOr<ExponentialVelocityLayer> FitExponentialVelocityLayer(
     const DepthProfile& speed, double z_start, int min_points_per_segment) {
   absl::Status status = ValidateProfile(speed, "FitExponentialVelocityLayer");

@@ -46,6 +46,14 @@ struct DepthProfile {
 absl::StatusOr<double> InterpolateProfile(const DepthProfile& profile, double depth,
                                           bool logarithmic = false);
 
+// Where a positive profile first falls below `level` at or below depth `from` [m]: `from`
+// itself when the value there (interpolated in ln value) is already below `level`, else the
+// depth between the bracketing samples where it crosses `level`, in ln value. nullopt when it
+// stays at or above `level` down to the profile's last sample. Fails when `from` lies outside
+// the profile or a value is not positive.
+absl::StatusOr<std::optional<double>> DepthFallingBelow(const DepthProfile& profile, double from,
+                                                        double level);
+
 struct ExponentialVelocityLayer {
   double z_start = 0.0;         // first depth used [m]
   double z_th = 0.0;            // end point of the exponential layer [m]

@@ -158,5 +158,35 @@ TEST(LayersTest, MalformedOrFeatureLessProfilesAreErrors) {
   EXPECT_EQ(InterpolateProfile(dense, 3.0).status().code(), absl::StatusCode::kOutOfRange);
 }
 
+// |γ̇^d|/2Ω decaying exponentially below the surface, A exp(−z/λ), sampled every d̄: the depth
+// where it falls below 1 is λ ln A, exactly under ln-linear interpolation, wherever it lies
+// between samples; from a depth already below 1 it is that depth; a profile that never falls
+// below gives none.
+TEST(LayersTest, DepthFallingBelowALevelIsExactForAnExponential) {
+  const double amplitude = 40.0, decay_d = 3.7;
+  DepthProfile deformation;
+  for (int k = 0; k <= 40; ++k) {
+    deformation.depth.push_back(k * kMeanDiameter);
+    deformation.value.push_back(amplitude * std::exp(-k / decay_d));
+  }
+  const double expected = decay_d * std::log(amplitude) * kMeanDiameter;  // 13.65 d̄
+  for (const double from_d : {0.0, 2.5, 13.0}) {
+    const auto depth = DepthFallingBelow(deformation, from_d * kMeanDiameter, 1.0);
+    ASSERT_TRUE(depth.ok()) << depth.status();
+    ASSERT_TRUE(depth->has_value()) << from_d;
+    EXPECT_NEAR(**depth, expected, 1e-9 * kMeanDiameter) << from_d;
+  }
+  const auto below_already = DepthFallingBelow(deformation, 20.0 * kMeanDiameter, 1.0);
+  ASSERT_TRUE(below_already.ok());
+  EXPECT_DOUBLE_EQ(**below_already, 20.0 * kMeanDiameter);
+  const auto never = DepthFallingBelow(deformation, 0.0, 1e-30);
+  ASSERT_TRUE(never.ok());
+  EXPECT_FALSE(never->has_value());
+  EXPECT_FALSE(DepthFallingBelow(deformation, 41.0 * kMeanDiameter, 1.0).ok());
+  EXPECT_FALSE(DepthFallingBelow(deformation, 0.0, 0.0).ok());
+  deformation.value[20] = 0.0;
+  EXPECT_FALSE(DepthFallingBelow(deformation, 0.0, 1e-30).ok());
+}
+
 }  // namespace
 }  // namespace granular::analysis

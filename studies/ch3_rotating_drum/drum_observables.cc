@@ -91,6 +91,19 @@ void AddCreepLayerMeans(const std::vector<WidthAverage>& friction_ratio,
   AddDepthRangeMean(volume_fraction, begin, end, "creep_volume_fraction", scalars);
 }
 
+void AddSteadyCreepLayer(const std::vector<WidthAverage>& local_deformation, double z_th,
+                         double d, std::map<std::string, double>* scalars) {
+  const DepthProfile profile = ProfileOf(local_deformation, /*positive_only=*/true);
+  const absl::StatusOr<double> at_z_th =
+      analysis::InterpolateProfile(profile, z_th, /*logarithmic=*/true);
+  if (at_z_th.ok()) (*scalars)["local_deformation_at_zth"] = *at_z_th;
+  const absl::StatusOr<std::optional<double>> end =
+      analysis::DepthFallingBelow(profile, z_th, 1.0);
+  if (end.ok() && end->has_value()) {
+    (*scalars)["steady_creep_thickness_diameters"] = (**end - z_th) / d;
+  }
+}
+
 absl::Status AddWholeSurface(const std::vector<const Snapshot*>& frames,
                              analysis::DrumSurfaceOptions options, double drum_radius,
                              double angle_deg, double height_at_axis, double d,
@@ -497,6 +510,7 @@ absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const Run
       s["log10_inertial_number_at_z2"] = std::log10(*layers->inertial_number_at_z2);
     }
     AddCreepLayerMeans(friction, fraction, layers->velocity.z_th, d, &s);
+    AddSteadyCreepLayer(deformation, layers->velocity.z_th, d, &s);
   }
 
   // 7. μ(I) over the collisional and dense layers.

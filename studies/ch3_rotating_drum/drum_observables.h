@@ -37,8 +37,9 @@
 //     and the 3D axes of the time-averaged tensors.
 //  6. Layers (analysis/layers: AnalyseLayers) on the profiles below z_surf (φ = ½ max φ):
 //     z_surf, z_1, z_2, z_3, δθ plateau, z_th, λ (the |v| fit starts at z_surf, not z_1),
-//     h_f, I(z_1), I_th (at z_th, and at z_2 where §3.4 reads it), and the mean μ and φ over
-//     z_th < z <= z_th + kCreepReadingDepthDiameters d̄.
+//     h_f, I(z_1), I_th (at z_th, and at z_2 where §3.4 reads it), the mean μ and φ over
+//     z_th < z <= z_th + kCreepReadingDepthDiameters d̄, and the steady-creep layer: |γ̇^d|/2Ω
+//     at z_th and how far below z_th it falls through 1 (§3.4, Fig. 3.3: 3-5 d̄ at 33.69 °/s).
 //  7. μ(I) (analysis/fit:model_fits) on the width-averaged points with z_surf <= z <= z_th and
 //     0 < I <= kDiluteInertialNumber (the thesis's dilute-gas limit): linear μ_s + bI and
 //     non-linear with I_0 = 0.279 fixed.
@@ -94,6 +95,14 @@ void AddMuIFitScalars(const std::vector<double>& inertial_number,
 void AddCreepLayerMeans(const std::vector<analysis::WidthAverage>& friction_ratio,
                         const std::vector<analysis::WidthAverage>& volume_fraction, double z_th,
                         double d, std::map<std::string, double>* scalars);
+
+// Step 6's steady-creep layer (§3.4: "a layer (with thickness 3d̄ ~ 5d̄) right after entering the
+// creep regime where the local deformation is larger than one"): from the width-averaged
+// |γ̇^d|/2Ω, its value at z_th as local_deformation_at_zth and the distance below z_th [d̄] where
+// it falls below 1 as steady_creep_thickness_diameters (0 when it is below 1 at z_th already;
+// left out when it stays above 1 to the grid's depth). ln-linear between grid rows.
+void AddSteadyCreepLayer(const std::vector<analysis::WidthAverage>& local_deformation,
+                         double z_th, double d, std::map<std::string, double>* scalars);
 
 // Step 2's whole surface (Fig. C.4), exposed for its test: per frame the surface columns over
 // |h| <= kSurfaceProfileReach · drum_radius and a line per end segment; adds

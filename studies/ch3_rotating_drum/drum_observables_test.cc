@@ -176,5 +176,36 @@ TEST(DrumObservablesTest, CreepLayerMeansSpanTenDiametersBelowZth) {
   }
 }
 
+// The steady-creep layer on a width-averaged |γ̇^d|/2Ω = 20 exp(−z/(2.5 d̄)): it falls through 1
+// at 2.5 ln 20 = 7.49 d̄, so from z_th = 5 d̄ the layer is 2.49 d̄ thick and |γ̇^d|/2Ω(z_th) =
+// 20 e^−2; from z_th = 9 d̄ it is already below 1 (thickness 0); rows without a value and
+// non-positive ones are skipped; a profile above 1 to its end gives no thickness.
+TEST(DrumObservablesTest, SteadyCreepLayerEndsWhereTheLocalDeformationFallsThroughOne) {
+  const double d = 1.125e-3;
+  std::vector<analysis::WidthAverage> deformation;
+  for (int k = 0; k <= 30; ++k) {
+    analysis::WidthAverage row;
+    row.z = k * d;
+    if (k == 6) row.mean = 0.0;  // a box with no shear read: left out, as ln needs > 0
+    else if (k != 7) row.mean = 20.0 * std::exp(-k / 2.5);
+    deformation.push_back(row);
+  }
+  std::map<std::string, double> scalars;
+  AddSteadyCreepLayer(deformation, 5.0 * d, d, &scalars);
+  EXPECT_NEAR(scalars.at("local_deformation_at_zth"), 20.0 * std::exp(-2.0), 1e-12);
+  EXPECT_NEAR(scalars.at("steady_creep_thickness_diameters"), 2.5 * std::log(20.0) - 5.0, 1e-9);
+  std::map<std::string, double> below;
+  AddSteadyCreepLayer(deformation, 9.0 * d, d, &below);
+  EXPECT_LT(below.at("local_deformation_at_zth"), 1.0);
+  EXPECT_EQ(below.at("steady_creep_thickness_diameters"), 0.0);
+  for (analysis::WidthAverage& row : deformation) {
+    if (row.mean.has_value()) row.mean = *row.mean + 10.0;
+  }
+  std::map<std::string, double> never;
+  AddSteadyCreepLayer(deformation, 5.0 * d, d, &never);
+  EXPECT_EQ(never.count("steady_creep_thickness_diameters"), 0u);
+  EXPECT_EQ(never.count("local_deformation_at_zth"), 1u);
+}
+
 }  // namespace
 }  // namespace granular
