@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
@@ -22,13 +23,14 @@ proto::Study FixedPart(const proto::Study& study, int32_t first_open_stage) {
   return fixed;
 }
 
-std::string FirstDifference(const proto::Study& a, const proto::Study& b) {
+// The first field in which the two differ ("modified: seed: 1 -> 4"), nullopt when none does.
+std::optional<std::string> FirstDifference(const proto::Study& a, const proto::Study& b) {
   std::string report;
   google::protobuf::util::MessageDifferencer differencer;
   differencer.ReportDifferencesToString(&report);
-  differencer.Compare(a, b);
+  if (differencer.Compare(a, b)) return std::nullopt;
   const std::vector<std::string> lines = absl::StrSplit(report, '\n', absl::SkipEmpty());
-  return lines.empty() ? std::string("(no field differs)") : lines.front();
+  return lines.empty() ? std::string("a field differs") : lines.front();
 }
 
 }  // namespace
@@ -40,12 +42,10 @@ int64_t StageStepCount(const proto::Stage& stage, double time_step_s) {
 absl::StatusOr<std::vector<std::string>> CheckRestartConfig(const proto::Study& written,
                                                             const proto::Study& current,
                                                             const CheckpointPosition& position) {
-  const proto::Study written_fixed = FixedPart(written, position.stage);
-  const proto::Study current_fixed = FixedPart(current, position.stage);
-  if (!google::protobuf::util::MessageDifferencer::Equals(written_fixed, current_fixed)) {
+  if (const std::optional<std::string> difference = FirstDifference(
+          FixedPart(written, position.stage), FixedPart(current, position.stage))) {
     return absl::FailedPreconditionError(absl::StrCat(
-        "written for a different config (",
-        FirstDifference(written_fixed, current_fixed),
+        "written for a different config (", *difference,
         "); a restart may change only output.path and the duration_s of stages the checkpoint has "
         "not finished"));
   }
