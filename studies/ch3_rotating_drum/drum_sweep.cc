@@ -243,7 +243,8 @@ absl::StatusOr<DrumSweepAnalysis> AnalyseDrumSweep(const std::vector<DrumSweepMe
        "surface_angle_deg", "z_surf_diameters", "z_2_diameters", "z_th_diameters",
        "z_3_diameters", "h_f_diameters", "inertial_number_at_zth", "inertial_number_at_z2",
        "delta_theta_plateau_deg",
-       "stationary", "mu_i_points", "creep_points", "creep_mu_per_delta_theta_deg"});
+       "stationary", "mu_i_points", "creep_points", "creep_mu_per_delta_theta_deg",
+       "local_deformation_at_zth", "steady_creep_thickness_diameters"});
   analysis::Table mu_i_table({"member", "z_over_d", "inertial_number", "friction_ratio"});
   analysis::Table creep_table({"member", "z_over_d", "delta_theta_deg", "friction_ratio"});
   std::vector<double> pooled_i, pooled_mu, creep_delta_theta, creep_mu;
@@ -330,7 +331,8 @@ absl::StatusOr<DrumSweepAnalysis> AnalyseDrumSweep(const std::vector<DrumSweepMe
                           Scalar(member, "z_2_diameters"), z_th, z_3, h_f, i_th, i_z2,
                           Scalar(member, "delta_theta_plateau_deg"), Scalar(member, "stationary"),
                           static_cast<double>(mu_i_points), static_cast<double>(creep_points),
-                          creep_slopes.back()});
+                          creep_slopes.back(), Scalar(member, "local_deformation_at_zth"),
+                          Scalar(member, "steady_creep_thickness_diameters")});
   }
   s["members_with_layers"] = layered;
   s["mu_i_points"] = static_cast<double>(pooled_i.size());

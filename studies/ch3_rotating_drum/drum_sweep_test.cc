@@ -64,12 +64,14 @@ TEST(DrumSweepTest, SeedsOfOneFieldGiveItsMeanAndSampleSpread) {
   // Three seeds of the 67.38 °/s field and one run of the 33.69 °/s field of the same case.
   std::vector<DrumSweepMember> members;
   const double angles[] = {27.0, 28.0, 30.0}, i_th[] = {1e-3, 1e-2, 1e-1};
+  const double steady_creep[] = {1.5, 2.0, 0.0};  // the third seed: no layer at z_th
   for (int k = 0; k < 3; ++k) {
     DrumSweepMember m = SyntheticMember(absl::StrCat("drum_periodic_w67.38_lite_seed", k + 1),
                                         67.38, 8.0, 6.0, 0.41, 0.86, 0.6, -0.01 * (k + 1));
     m.seed = k + 1;
     m.scalars["surface_angle_deg"] = angles[k];
     m.scalars["inertial_number_at_zth"] = i_th[k];
+    m.scalars["steady_creep_thickness_diameters"] = steady_creep[k];
     members.push_back(m);
   }
   DrumSweepMember other = SyntheticMember("drum_periodic_w33.69_lite", 33.69, 8.0, 6.0, 0.41,
@@ -101,17 +103,31 @@ TEST(DrumSweepTest, SeedsOfOneFieldGiveItsMeanAndSampleSpread) {
   EXPECT_EQ(*seeds.spread.at("z_th_diameters").sd, 0.0);
   EXPECT_NEAR(seeds.spread.at("creep_mu_per_delta_theta_deg").mean, -0.02, 1e-12);
   EXPECT_NEAR(*seeds.spread.at("creep_mu_per_delta_theta_deg").sd, 0.01, 1e-12);
+  // The steady-creep layer: 1.5, 2, 0 d̄, mean 7/6; squares (1/3)² + (5/6)² + (7/6)² = 78/36.
+  const DrumSweepSpread& layer = seeds.spread.at("steady_creep_thickness_diameters");
+  EXPECT_EQ(layer.members, 3);
+  EXPECT_NEAR(layer.mean, 7.0 / 6.0, 1e-12);
+  EXPECT_NEAR(*layer.sd, std::sqrt(78.0 / 72.0), 1e-12);
   // A field with one member has a mean and no sd.
   const DrumSweepField& single = sweep->fields[1];
   EXPECT_EQ(single.members, (std::vector<int>{1}));
   EXPECT_EQ(single.spread.at("surface_angle_deg").mean, 25.0);
   EXPECT_FALSE(single.spread.at("surface_angle_deg").sd.has_value());
   EXPECT_EQ(single.spread.count("mu_s"), 0u);  // no member has it
+  EXPECT_EQ(single.spread.count("steady_creep_thickness_diameters"), 0u);
   absl::StatusOr<analysis::Table> table = analysis::Table::FromCsv(sweep->fields_csv, "fields");
   ASSERT_TRUE(table.ok()) << table.status();
   EXPECT_EQ(table->row_count(), 2u);
   EXPECT_NEAR(*table->Column("surface_angle_deg_sd")->at(0), std::sqrt(42.0 / 18.0), 1e-12);
   EXPECT_FALSE(table->Column("surface_angle_deg_sd")->at(1).has_value());
+  // The members table lists each member's layer; the member analysed without it has none.
+  absl::StatusOr<analysis::Table> listed = analysis::Table::FromCsv(sweep->members_csv, "members");
+  ASSERT_TRUE(listed.ok()) << listed.status();
+  const auto layers = listed->Column("steady_creep_thickness_diameters");
+  ASSERT_TRUE(layers.ok()) << layers.status();
+  EXPECT_EQ(layers->at(0), 1.5);
+  EXPECT_FALSE(layers->at(1).has_value());
+  EXPECT_EQ(layers->at(3), 0.0);
 
   // The same seed twice in one field is the same run twice.
   members[3].seed = 1;
