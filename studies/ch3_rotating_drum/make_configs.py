@@ -73,7 +73,17 @@ STEADY_WINDOW_DEG = 45.0  # over the last 45 deg (past the ~30 deg tilt-up at th
 STEADY_MAX_TILT_CHANGE_DEG = 1.0     # the centre-of-mass tilt and the kinetic energy change by
 STEADY_MAX_KINETIC_ENERGY_CHANGE = 0.2  # no more than the sampling window's stationarity test allows
 MIN_SAMPLE_DEG = 60.0    # sampling window at least this much rotation ...
-ENGINE_SPEED = 4.0e6     # [particle-steps / s / core], measured (README "Cost")
+# Engine speed [particle-steps / s / core], measured on the 2-core machine (README "Cost"):
+# beds up to ~50k beads (glued ones counted) ran at 4.3-7.0e6 on one core, rounded down to 4e6;
+# the W ~ 21 d lite bed (101k beads) at 3.0e6 per core on two threads (its 67.38 and 33.69 deg/s
+# fields). Larger beds are taken at the larger bed's rate (paper scale is not measured).
+ENGINE_SPEED_SMALL_BED = 4.0e6
+ENGINE_SPEED_LARGE_BED = 3.0e6
+LARGE_BED_BEADS = 60000
+
+
+def engine_speed(beads):
+    return ENGINE_SPEED_SMALL_BED if beads < LARGE_BED_BEADS else ENGINE_SPEED_LARGE_BED
 
 
 def mean_cubed_diameter():
@@ -130,12 +140,13 @@ def plan(case, scale_name, speed_paper, mu_r=MU_R):
     dt = 0.1 * collision_time(sc["k_scale"])
     steps = (t_fill + t_spin + t_sample) / dt
     particle_steps = steps * (count + glued_mantle + glued_rear)
+    core_hours = particle_steps / engine_speed(count + glued_mantle + glued_rear) / 3600
     return dict(name=name, mu_r=mu_r, scale=scale_name, periodic=periodic, width0=width0, bed_width=bed_width,
                 x_low=x_low, wall_mu=wall_mu, radius=radius, speed=speed, speed_paper=speed_paper,
                 froude=froude, count=count, glued=glued_mantle + glued_rear, t_fill=t_fill,
                 t_spin=t_spin, t_spin_max=t_spin_max, t_steady_window=t_steady_window,
                 t_sample=t_sample, dt=dt, steps=steps,
-                particle_steps=particle_steps, sc=sc)
+                particle_steps=particle_steps, core_hours=core_hours, sc=sc)
 
 
 def file_stem(p):
@@ -173,8 +184,8 @@ def config_text(p):
     a("# fill %.3g s, spin-up %.3g-%.3g s (%.0f-%.0f deg: ends once steady), sampling %.3g s: "
       "%.3g particle-steps at the shortest spin-up (~%.2g core-hours at %.0e particle-steps/s)." % (
           p["t_fill"], p["t_spin"], p["t_spin_max"], SPIN_UP_DEG, SPIN_UP_MAX_DEG, p["t_sample"],
-          p["particle_steps"],
-          p["particle_steps"] / ENGINE_SPEED / 3600, ENGINE_SPEED))
+          p["particle_steps"], p["core_hours"],
+          p["particle_steps"] / p["core_hours"] / 3600))
     if p["mu_r"] != MU_R:
         a("# App. C.2 calibration variant: rolling friction mu_r = %g (bead-bead and bead-glued-bead)"
           " instead of %g." % (p["mu_r"], MU_R))
@@ -304,13 +315,52 @@ def cost_table():
         rows.append("| %s | %s | %.2f | %.3g | %.2g | %d+%d | %.2g | %.3g | %.2g | %.3g |" % (
             p["scale"], p["name"], p["speed_paper"], p["speed"], p["froude"], p["count"],
             p["glued"], p["dt"], p["t_fill"] + p["t_spin"] + p["t_sample"], p["particle_steps"],
-            p["particle_steps"] / ENGINE_SPEED / 3600))
+            p["core_hours"]))
     return "\n".join(rows)
+
+
+def cost_summary():
+    """The README's cost table: one row per scale and geometry, core-hours per thesis speed (the
+    wall frictions and the C.2 rolling-friction variants cost the same as their W ~ 21 d case)."""
+    rows = ["| scale | geometry | D/d̄ | beads free + glued | k_n [m̄g/d̄] | Δt [s] | particle-steps/s per core | "
+            "core-hours at ω_thesis = %s °/s |" % " / ".join("%.2f" % w for w in SPEEDS_DEG_PER_S),
+            "|---|---|---|---|---|---|---|---|"]
+    seen = set()
+    for p in all_plans():
+        geometry = ("periodic, W = %.1f d̄" % (p["width0"] / D_MEAN) if p["periodic"] else
+                    "W0 = %.0f mm (W ≈ %.0f d̄)" % (p["width0"] * 1e3, p["bed_width"] / D_MEAN))
+        key = (p["scale"], geometry)
+        if key in seen or p["mu_r"] != MU_R:
+            continue
+        seen.add(key)
+        same = [q for q in all_plans() if q["scale"] == p["scale"] and q["name"] == p["name"]
+                and q["mu_r"] == MU_R]
+        hours = " / ".join(rounded(q["core_hours"]) for q in sorted(same, key=lambda q: q["speed_paper"]))
+        beads = p["count"] + p["glued"]
+        rows.append("| %s | %s | %.0f | %d + %d | %.0e | %.2g | %.1e | %s |" % (
+            p["scale"], geometry, 2 * p["radius"] / D_MEAN, p["count"], p["glued"],
+            p["sc"]["k_scale"], p["dt"], engine_speed(beads), hours))
+    paper = [q for q in all_plans() if q["scale"] == "paper" and q["mu_r"] == MU_R]
+    rows.append("")
+    rows.append("paper programme (%d flow fields): %.2g core-hours, %.2g particle-steps" % (
+        len(paper), sum(q["core_hours"] for q in paper), sum(q["particle_steps"] for q in paper)))
+    return "\n".join(rows)
+
+
+def rounded(value):
+    """Two significant figures, written without an exponent."""
+    if value >= 100:
+        digits = len(str(int(value))) - 2
+        return "%d" % round(value, -digits)
+    return "%.2g" % value
 
 
 def main(argv):
     if "--costs" in argv:
         print(cost_table())
+        return 0
+    if "--cost-summary" in argv:
+        print(cost_summary())
         return 0
     stale = []
     for p in all_plans():
