@@ -92,15 +92,20 @@ void AddCreepLayerMeans(const std::vector<WidthAverage>& friction_ratio,
 }
 
 void AddSteadyCreepLayer(const std::vector<WidthAverage>& local_deformation, double z_th,
-                         double d, std::map<std::string, double>* scalars) {
+                         double d, double drum_to_paper_speed,
+                         std::map<std::string, double>* scalars) {
   const DepthProfile profile = ProfileOf(local_deformation, /*positive_only=*/true);
   const absl::StatusOr<double> at_z_th =
       analysis::InterpolateProfile(profile, z_th, /*logarithmic=*/true);
   if (at_z_th.ok()) (*scalars)["local_deformation_at_zth"] = *at_z_th;
-  const absl::StatusOr<std::optional<double>> end =
-      analysis::DepthFallingBelow(profile, z_th, 1.0);
-  if (end.ok() && end->has_value()) {
-    (*scalars)["steady_creep_thickness_diameters"] = (**end - z_th) / d;
+  // Deformation per thesis half-turn = ratio × deformation per own half-turn: it falls through
+  // 1 where the drum's own falls through 1/ratio.
+  for (const auto& [name, level] :
+       {std::pair<const char*, double>{"steady_creep_thickness_diameters", 1.0},
+        {"steady_creep_thickness_paper_clock_diameters", 1.0 / drum_to_paper_speed}}) {
+    const absl::StatusOr<std::optional<double>> end =
+        analysis::DepthFallingBelow(profile, z_th, level);
+    if (end.ok() && end->has_value()) (*scalars)[name] = (**end - z_th) / d;
   }
 }
 
@@ -191,6 +196,11 @@ absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const Run
     values[k] = *value;
   }
   const double drum_radius = values[0], bed_width = values[1];
+  if (!(values[9] > 0.0 && std::isfinite(values[9]))) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "analysis_parameters[\"paper_speed_deg_per_s\"] = ", values[9],
+        ": must be a positive speed (the thesis speed this drum stands for, deg/s)"));
+  }
   const double origin_x = values[2];
   // Optional: L_x = L_z of the boxes (§3.3: 2 d̄; the thesis checked d̄ and 3 d̄). A box as thick
   // as the collisional layer would average it away, hence the upper bound.
@@ -510,7 +520,9 @@ absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const Run
       s["log10_inertial_number_at_z2"] = std::log10(*layers->inertial_number_at_z2);
     }
     AddCreepLayerMeans(friction, fraction, layers->velocity.z_th, d, &s);
-    AddSteadyCreepLayer(deformation, layers->velocity.z_th, d, &s);
+    // values[9] > 0 was checked above.
+    AddSteadyCreepLayer(deformation, layers->velocity.z_th, d,
+                        s["drum_speed_deg_per_s"] / values[9], &s);
   }
 
   // 7. μ(I) over the collisional and dense layers.

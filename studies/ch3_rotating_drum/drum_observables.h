@@ -101,8 +101,14 @@ void AddCreepLayerMeans(const std::vector<analysis::WidthAverage>& friction_rati
 // |γ̇^d|/2Ω, its value at z_th as local_deformation_at_zth and the distance below z_th [d̄] where
 // it falls below 1 as steady_creep_thickness_diameters (0 when it is below 1 at z_th already;
 // left out when it stays above 1 to the grid's depth). ln-linear between grid rows.
+// The threshold's clock is the drum's half-turn π/ω; a lite or ci drum turns faster than the
+// thesis's at the same Froude number (ω/ω_paper = √(R_paper/R)), so the same shear rate gives it
+// less deformation per half-turn. steady_creep_thickness_paper_clock_diameters reads the layer on
+// the thesis drum's half-turn instead: where |γ̇^d|·π/ω_paper = (ω/ω_paper)·|γ̇^d|/2Ω falls
+// below 1 (`drum_to_paper_speed` = ω/ω_paper; 1 at paper scale, where both readings agree).
 void AddSteadyCreepLayer(const std::vector<analysis::WidthAverage>& local_deformation,
-                         double z_th, double d, std::map<std::string, double>* scalars);
+                         double z_th, double d, double drum_to_paper_speed,
+                         std::map<std::string, double>* scalars);
 
 // Step 2's whole surface (Fig. C.4), exposed for its test: per frame the surface columns over
 // |h| <= kSurfaceProfileReach · drum_radius and a line per end segment; adds

@@ -34,6 +34,19 @@ TEST(DrumObservablesTest, BoxLengthOutsideItsRangeIsRejectedByName) {
   }
 }
 
+TEST(DrumObservablesTest, PaperSpeedMustBePositive) {
+  absl::StatusOr<proto::Study> study = LoadStudy(kCiConfig);
+  ASSERT_TRUE(study.ok()) << study.status();
+  for (const double bad : {0.0, -33.69}) {
+    (*study->mutable_analysis_parameters())["paper_speed_deg_per_s"] = bad;
+    const absl::StatusOr<DrumAnalysis> analysis = AnalyseDrumRun(*study, RunRecord{});
+    ASSERT_FALSE(analysis.ok()) << bad;
+    const std::string message(analysis.status().message());
+    EXPECT_NE(message.find("paper_speed_deg_per_s\"] = "), std::string::npos) << message;
+    EXPECT_NE(message.find("must be a positive speed"), std::string::npos) << message;
+  }
+}
+
 TEST(DrumObservablesTest, MissingRequiredParameterIsNamed) {
   absl::StatusOr<proto::Study> study = LoadStudy(kCiConfig);
   ASSERT_TRUE(study.ok()) << study.status();
@@ -191,18 +204,29 @@ TEST(DrumObservablesTest, SteadyCreepLayerEndsWhereTheLocalDeformationFallsThrou
     deformation.push_back(row);
   }
   std::map<std::string, double> scalars;
-  AddSteadyCreepLayer(deformation, 5.0 * d, d, &scalars);
+  AddSteadyCreepLayer(deformation, 5.0 * d, d, /*drum_to_paper_speed=*/1.5, &scalars);
   EXPECT_NEAR(scalars.at("local_deformation_at_zth"), 20.0 * std::exp(-2.0), 1e-12);
   EXPECT_NEAR(scalars.at("steady_creep_thickness_diameters"), 2.5 * std::log(20.0) - 5.0, 1e-9);
+  // On the thesis's clock (a drum 1.5 times faster): 1.5 × 20 exp(−z/2.5) falls through 1 at
+  // 2.5 ln 30, 2.5 ln 1.5 = 1.01 d̄ deeper.
+  EXPECT_NEAR(scalars.at("steady_creep_thickness_paper_clock_diameters"),
+              2.5 * std::log(30.0) - 5.0, 1e-9);
   std::map<std::string, double> below;
-  AddSteadyCreepLayer(deformation, 9.0 * d, d, &below);
+  AddSteadyCreepLayer(deformation, 9.0 * d, d, 1.5, &below);
   EXPECT_LT(below.at("local_deformation_at_zth"), 1.0);
   EXPECT_EQ(below.at("steady_creep_thickness_diameters"), 0.0);
+  // 20 e^−3.6 × 1.5 = 0.82: below 1 on the thesis's clock too.
+  EXPECT_EQ(below.at("steady_creep_thickness_paper_clock_diameters"), 0.0);
+  // At paper scale (ratio 1) the two readings are one.
+  std::map<std::string, double> paper;
+  AddSteadyCreepLayer(deformation, 5.0 * d, d, 1.0, &paper);
+  EXPECT_EQ(paper.at("steady_creep_thickness_paper_clock_diameters"),
+            paper.at("steady_creep_thickness_diameters"));
   for (analysis::WidthAverage& row : deformation) {
     if (row.mean.has_value()) row.mean = *row.mean + 10.0;
   }
   std::map<std::string, double> never;
-  AddSteadyCreepLayer(deformation, 5.0 * d, d, &never);
+  AddSteadyCreepLayer(deformation, 5.0 * d, d, 1.5, &never);
   EXPECT_EQ(never.count("steady_creep_thickness_diameters"), 0u);
   EXPECT_EQ(never.count("local_deformation_at_zth"), 1u);
 }

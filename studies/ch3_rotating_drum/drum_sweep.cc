@@ -244,7 +244,8 @@ absl::StatusOr<DrumSweepAnalysis> AnalyseDrumSweep(const std::vector<DrumSweepMe
        "z_3_diameters", "h_f_diameters", "inertial_number_at_zth", "inertial_number_at_z2",
        "delta_theta_plateau_deg",
        "stationary", "mu_i_points", "creep_points", "creep_mu_per_delta_theta_deg",
-       "local_deformation_at_zth", "steady_creep_thickness_diameters"});
+       "local_deformation_at_zth", "steady_creep_thickness_diameters",
+       "steady_creep_thickness_paper_clock_diameters"});
   analysis::Table mu_i_table({"member", "z_over_d", "inertial_number", "friction_ratio"});
   analysis::Table creep_table({"member", "z_over_d", "delta_theta_deg", "friction_ratio"});
   std::vector<double> pooled_i, pooled_mu, creep_delta_theta, creep_mu;
@@ -332,7 +333,8 @@ absl::StatusOr<DrumSweepAnalysis> AnalyseDrumSweep(const std::vector<DrumSweepMe
                           Scalar(member, "delta_theta_plateau_deg"), Scalar(member, "stationary"),
                           static_cast<double>(mu_i_points), static_cast<double>(creep_points),
                           creep_slopes.back(), Scalar(member, "local_deformation_at_zth"),
-                          Scalar(member, "steady_creep_thickness_diameters")});
+                          Scalar(member, "steady_creep_thickness_diameters"),
+                          Scalar(member, "steady_creep_thickness_paper_clock_diameters")});
   }
   s["members_with_layers"] = layered;
   s["mu_i_points"] = static_cast<double>(pooled_i.size());

@@ -69,7 +69,7 @@ inline constexpr const char* kDrumSweepFieldQuantities[] = {
     "log10_inertial_number_at_z2", "delta_theta_plateau_deg", "velocity_decay_length_diameters",
     "mu_s",                   "mu_i_slope_b",                 "creep_friction_ratio",
     "creep_mu_per_delta_theta_deg", "local_deformation_at_zth",
-    "steady_creep_thickness_diameters"};
+    "steady_creep_thickness_diameters", "steady_creep_thickness_paper_clock_diameters"};
 
 struct DrumSweepSpread {
   int members = 0;            // members that have the quantity
@@ -90,8 +90,9 @@ struct DrumSweepAnalysis {
   std::map<std::string, double> scalars;
   // One row per member (in the order given): its case index (cases numbered in order of first
   // appearance, as case_labels), speed, layer depths, h_f, I_th (at z_th and at z_2), θ_d, its
-  // own creep slope, and its steady-creep layer (|γ̇^d|/2Ω at z_th and the layer's thickness,
-  // drum_observables.h; empty for runs analysed before they existed).
+  // own creep slope, and its steady-creep layer (|γ̇^d|/2Ω at z_th and the layer's thickness on
+  // the drum's and on the thesis drum's clock, drum_observables.h; empty for runs analysed
+  // before they existed).
   std::string members_csv;
   std::vector<std::string> case_labels;  // case_labels[k] is case k
   std::string mu_i_points_csv;   // the pooled μ(I) points (member index, z, I, μ)
