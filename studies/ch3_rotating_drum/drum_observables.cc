@@ -196,9 +196,10 @@ absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const Run
     values[k] = *value;
   }
   const double drum_radius = values[0], bed_width = values[1];
-  if (!(values[9] > 0.0 && std::isfinite(values[9]))) {
+  const double paper_speed_deg_per_s = values[9];
+  if (!(paper_speed_deg_per_s > 0.0 && std::isfinite(paper_speed_deg_per_s))) {
     return absl::InvalidArgumentError(absl::StrCat(
-        "analysis_parameters[\"paper_speed_deg_per_s\"] = ", values[9],
+        "analysis_parameters[\"paper_speed_deg_per_s\"] = ", paper_speed_deg_per_s,
         ": must be a positive speed (the thesis speed this drum stands for, deg/s)"));
   }
   const double origin_x = values[2];
@@ -239,7 +240,7 @@ absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const Run
                                 study.gravity_m_per_s2().z());
   const double g = gravity.norm();
   s["drum_speed_deg_per_s"] = omega / kDegreesToRadians;
-  s["paper_speed_deg_per_s"] = values[9];
+  s["paper_speed_deg_per_s"] = paper_speed_deg_per_s;
   s["froude_number"] = omega * omega * drum_radius / g;
   s["drum_diameter_diameters"] = 2.0 * drum_radius / d;
 
@@ -520,9 +521,8 @@ absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const Run
       s["log10_inertial_number_at_z2"] = std::log10(*layers->inertial_number_at_z2);
     }
     AddCreepLayerMeans(friction, fraction, layers->velocity.z_th, d, &s);
-    // values[9] > 0 was checked above.
     AddSteadyCreepLayer(deformation, layers->velocity.z_th, d,
-                        s["drum_speed_deg_per_s"] / values[9], &s);
+                        omega / kDegreesToRadians / paper_speed_deg_per_s, &s);
   }
 
   // 7. μ(I) over the collisional and dense layers.

@@ -139,14 +139,16 @@ def plan(case, scale_name, speed_paper, mu_r=MU_R):
     t_sample = max(MIN_SAMPLE_DEG / speed, sc["min_sample_s"])
     dt = 0.1 * collision_time(sc["k_scale"])
     steps = (t_fill + t_spin + t_sample) / dt
-    particle_steps = steps * (count + glued_mantle + glued_rear)
-    core_hours = particle_steps / engine_speed(count + glued_mantle + glued_rear) / 3600
+    beads = count + glued_mantle + glued_rear
+    particle_steps = steps * beads
+    rate = engine_speed(beads)
     return dict(name=name, mu_r=mu_r, scale=scale_name, periodic=periodic, width0=width0, bed_width=bed_width,
                 x_low=x_low, wall_mu=wall_mu, radius=radius, speed=speed, speed_paper=speed_paper,
                 froude=froude, count=count, glued=glued_mantle + glued_rear, t_fill=t_fill,
                 t_spin=t_spin, t_spin_max=t_spin_max, t_steady_window=t_steady_window,
                 t_sample=t_sample, dt=dt, steps=steps,
-                particle_steps=particle_steps, core_hours=core_hours, sc=sc)
+                particle_steps=particle_steps, engine_speed=rate,
+                core_hours=particle_steps / rate / 3600, sc=sc)
 
 
 def file_stem(p):
@@ -184,8 +186,7 @@ def config_text(p):
     a("# fill %.3g s, spin-up %.3g-%.3g s (%.0f-%.0f deg: ends once steady), sampling %.3g s: "
       "%.3g particle-steps at the shortest spin-up (~%.2g core-hours at %.0e particle-steps/s)." % (
           p["t_fill"], p["t_spin"], p["t_spin_max"], SPIN_UP_DEG, SPIN_UP_MAX_DEG, p["t_sample"],
-          p["particle_steps"], p["core_hours"],
-          p["particle_steps"] / p["core_hours"] / 3600))
+          p["particle_steps"], p["core_hours"], p["engine_speed"]))
     if p["mu_r"] != MU_R:
         a("# App. C.2 calibration variant: rolling friction mu_r = %g (bead-bead and bead-glued-bead)"
           " instead of %g." % (p["mu_r"], MU_R))
@@ -325,22 +326,21 @@ def cost_summary():
     rows = ["| scale | geometry | D/d̄ | beads free + glued | k_n [m̄g/d̄] | Δt [s] | particle-steps/s per core | "
             "core-hours at ω_thesis = %s °/s |" % " / ".join("%.2f" % w for w in SPEEDS_DEG_PER_S),
             "|---|---|---|---|---|---|---|---|"]
+    plans = [p for p in all_plans() if p["mu_r"] == MU_R]
     seen = set()
-    for p in all_plans():
+    for p in plans:
         geometry = ("periodic, W = %.1f d̄" % (p["width0"] / D_MEAN) if p["periodic"] else
                     "W0 = %.0f mm (W ≈ %.0f d̄)" % (p["width0"] * 1e3, p["bed_width"] / D_MEAN))
         key = (p["scale"], geometry)
-        if key in seen or p["mu_r"] != MU_R:
+        if key in seen:
             continue
         seen.add(key)
-        same = [q for q in all_plans() if q["scale"] == p["scale"] and q["name"] == p["name"]
-                and q["mu_r"] == MU_R]
+        same = [q for q in plans if q["scale"] == p["scale"] and q["name"] == p["name"]]
         hours = " / ".join(rounded(q["core_hours"]) for q in sorted(same, key=lambda q: q["speed_paper"]))
-        beads = p["count"] + p["glued"]
         rows.append("| %s | %s | %.0f | %d + %d | %.0e | %.2g | %.1e | %s |" % (
             p["scale"], geometry, 2 * p["radius"] / D_MEAN, p["count"], p["glued"],
-            p["sc"]["k_scale"], p["dt"], engine_speed(beads), hours))
-    paper = [q for q in all_plans() if q["scale"] == "paper" and q["mu_r"] == MU_R]
+            p["sc"]["k_scale"], p["dt"], p["engine_speed"], hours))
+    paper = [q for q in plans if q["scale"] == "paper"]
     rows.append("")
     rows.append("paper programme (%d flow fields): %.2g core-hours, %.2g particle-steps" % (
         len(paper), sum(q["core_hours"] for q in paper), sum(q["particle_steps"] for q in paper)))
