@@ -92,20 +92,32 @@ void AddCreepLayerMeans(const std::vector<WidthAverage>& friction_ratio,
 }
 
 void AddSteadyCreepLayer(const std::vector<WidthAverage>& local_deformation, double z_th,
-                         double d, double drum_to_paper_speed,
+                         double z_2, double d, double drum_to_paper_speed,
                          std::map<std::string, double>* scalars) {
   const DepthProfile profile = ProfileOf(local_deformation, /*positive_only=*/true);
-  const absl::StatusOr<double> at_z_th =
-      analysis::InterpolateProfile(profile, z_th, /*logarithmic=*/true);
-  if (at_z_th.ok()) (*scalars)["local_deformation_at_zth"] = *at_z_th;
-  // Deformation per thesis half-turn = ratio × deformation per own half-turn: it falls through
-  // 1 where the drum's own falls through 1/ratio.
-  for (const auto& [name, level] :
-       {std::pair<const char*, double>{"steady_creep_thickness_diameters", 1.0},
-        {"steady_creep_thickness_paper_clock_diameters", 1.0 / drum_to_paper_speed}}) {
-    const absl::StatusOr<std::optional<double>> end =
-        analysis::DepthFallingBelow(profile, z_th, level);
-    if (end.ok() && end->has_value()) (*scalars)[name] = (**end - z_th) / d;
+  struct Start {
+    const char* deformation_key;
+    const char* own_clock_key;
+    const char* paper_clock_key;
+    double z;
+  };
+  const Start starts[] = {{"local_deformation_at_zth", "steady_creep_thickness_diameters",
+                           "steady_creep_thickness_paper_clock_diameters", z_th},
+                          {"local_deformation_at_z2", "steady_creep_thickness_from_z2_diameters",
+                           "steady_creep_thickness_from_z2_paper_clock_diameters", z_2}};
+  for (const Start& start : starts) {
+    const absl::StatusOr<double> at_start =
+        analysis::InterpolateProfile(profile, start.z, /*logarithmic=*/true);
+    if (at_start.ok()) (*scalars)[start.deformation_key] = *at_start;
+    // Deformation per thesis half-turn = ratio × deformation per own half-turn: it falls
+    // through 1 where the drum's own falls through 1/ratio.
+    for (const auto& [name, level] :
+         {std::pair<const char*, double>{start.own_clock_key, 1.0},
+          {start.paper_clock_key, 1.0 / drum_to_paper_speed}}) {
+      const absl::StatusOr<std::optional<double>> end =
+          analysis::DepthFallingBelow(profile, start.z, level);
+      if (end.ok() && end->has_value()) (*scalars)[name] = (**end - start.z) / d;
+    }
   }
 }
 
@@ -521,7 +533,7 @@ absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const Run
       s["log10_inertial_number_at_z2"] = std::log10(*layers->inertial_number_at_z2);
     }
     AddCreepLayerMeans(friction, fraction, layers->velocity.z_th, d, &s);
-    AddSteadyCreepLayer(deformation, layers->velocity.z_th, d,
+    AddSteadyCreepLayer(deformation, layers->velocity.z_th, layers->misalignment.z_2, d,
                         omega / kDegreesToRadians / paper_speed_deg_per_s, &s);
   }
 

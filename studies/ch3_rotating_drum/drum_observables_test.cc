@@ -191,7 +191,7 @@ TEST(DrumObservablesTest, CreepLayerMeansSpanTenDiametersBelowZth) {
 
 // The steady-creep layer on a width-averaged |γ̇^d|/2Ω = 20 exp(−z/(2.5 d̄)): it falls through 1
 // at 2.5 ln 20 = 7.49 d̄, so from z_th = 5 d̄ the layer is 2.49 d̄ thick and |γ̇^d|/2Ω(z_th) =
-// 20 e^−2; from z_th = 9 d̄ it is already below 1 (thickness 0); rows without a value and
+// 20 e^−2 (from z_2 = 3 d̄, 4.49 d̄); from z_th = 9 d̄ it is already below 1 (thickness 0); rows without a value and
 // non-positive ones are skipped; a profile above 1 to its end gives no thickness.
 TEST(DrumObservablesTest, SteadyCreepLayerEndsWhereTheLocalDeformationFallsThroughOne) {
   const double d = 1.125e-3;
@@ -204,30 +204,39 @@ TEST(DrumObservablesTest, SteadyCreepLayerEndsWhereTheLocalDeformationFallsThrou
     deformation.push_back(row);
   }
   std::map<std::string, double> scalars;
-  AddSteadyCreepLayer(deformation, 5.0 * d, d, /*drum_to_paper_speed=*/1.5, &scalars);
+  AddSteadyCreepLayer(deformation, /*z_th=*/5.0 * d, /*z_2=*/3.0 * d, d,
+                      /*drum_to_paper_speed=*/1.5, &scalars);
   EXPECT_NEAR(scalars.at("local_deformation_at_zth"), 20.0 * std::exp(-2.0), 1e-12);
   EXPECT_NEAR(scalars.at("steady_creep_thickness_diameters"), 2.5 * std::log(20.0) - 5.0, 1e-9);
   // On the thesis's clock (a drum 1.5 times faster): 1.5 × 20 exp(−z/2.5) falls through 1 at
   // 2.5 ln 30, 2.5 ln 1.5 = 1.01 d̄ deeper.
   EXPECT_NEAR(scalars.at("steady_creep_thickness_paper_clock_diameters"),
               2.5 * std::log(30.0) - 5.0, 1e-9);
+  // From z_2 = 3 d̄, 2 d̄ above z_th: the same crossings, 2 d̄ further below the start.
+  EXPECT_NEAR(scalars.at("local_deformation_at_z2"), 20.0 * std::exp(-1.2), 1e-12);
+  EXPECT_NEAR(scalars.at("steady_creep_thickness_from_z2_diameters"), 2.5 * std::log(20.0) - 3.0,
+              1e-9);
+  EXPECT_NEAR(scalars.at("steady_creep_thickness_from_z2_paper_clock_diameters"),
+              2.5 * std::log(30.0) - 3.0, 1e-9);
   std::map<std::string, double> below;
-  AddSteadyCreepLayer(deformation, 9.0 * d, d, 1.5, &below);
+  AddSteadyCreepLayer(deformation, 9.0 * d, 9.0 * d, d, 1.5, &below);
   EXPECT_LT(below.at("local_deformation_at_zth"), 1.0);
   EXPECT_EQ(below.at("steady_creep_thickness_diameters"), 0.0);
   // 20 e^−3.6 × 1.5 = 0.82: below 1 on the thesis's clock too.
   EXPECT_EQ(below.at("steady_creep_thickness_paper_clock_diameters"), 0.0);
+  EXPECT_EQ(below.at("steady_creep_thickness_from_z2_diameters"), 0.0);
   // At paper scale (ratio 1) the two readings are one.
   std::map<std::string, double> paper;
-  AddSteadyCreepLayer(deformation, 5.0 * d, d, 1.0, &paper);
+  AddSteadyCreepLayer(deformation, 5.0 * d, 3.0 * d, d, 1.0, &paper);
   EXPECT_EQ(paper.at("steady_creep_thickness_paper_clock_diameters"),
             paper.at("steady_creep_thickness_diameters"));
   for (analysis::WidthAverage& row : deformation) {
     if (row.mean.has_value()) row.mean = *row.mean + 10.0;
   }
   std::map<std::string, double> never;
-  AddSteadyCreepLayer(deformation, 5.0 * d, d, 1.5, &never);
+  AddSteadyCreepLayer(deformation, 5.0 * d, 3.0 * d, d, 1.5, &never);
   EXPECT_EQ(never.count("steady_creep_thickness_diameters"), 0u);
+  EXPECT_EQ(never.count("steady_creep_thickness_from_z2_diameters"), 0u);
   EXPECT_EQ(never.count("local_deformation_at_zth"), 1u);
 }
 

@@ -245,7 +245,9 @@ absl::StatusOr<DrumSweepAnalysis> AnalyseDrumSweep(const std::vector<DrumSweepMe
        "delta_theta_plateau_deg",
        "stationary", "mu_i_points", "creep_points", "creep_mu_per_delta_theta_deg",
        "local_deformation_at_zth", "steady_creep_thickness_diameters",
-       "steady_creep_thickness_paper_clock_diameters"});
+       "steady_creep_thickness_paper_clock_diameters", "local_deformation_at_z2",
+       "steady_creep_thickness_from_z2_diameters",
+       "steady_creep_thickness_from_z2_paper_clock_diameters"});
   analysis::Table mu_i_table({"member", "z_over_d", "inertial_number", "friction_ratio"});
   analysis::Table creep_table({"member", "z_over_d", "delta_theta_deg", "friction_ratio"});
   std::vector<double> pooled_i, pooled_mu, creep_delta_theta, creep_mu;
@@ -334,7 +336,10 @@ absl::StatusOr<DrumSweepAnalysis> AnalyseDrumSweep(const std::vector<DrumSweepMe
                           static_cast<double>(mu_i_points), static_cast<double>(creep_points),
                           creep_slopes.back(), Scalar(member, "local_deformation_at_zth"),
                           Scalar(member, "steady_creep_thickness_diameters"),
-                          Scalar(member, "steady_creep_thickness_paper_clock_diameters")});
+                          Scalar(member, "steady_creep_thickness_paper_clock_diameters"),
+                          Scalar(member, "local_deformation_at_z2"),
+                          Scalar(member, "steady_creep_thickness_from_z2_diameters"),
+                          Scalar(member, "steady_creep_thickness_from_z2_paper_clock_diameters")});
   }
   s["members_with_layers"] = layered;
   s["mu_i_points"] = static_cast<double>(pooled_i.size());

@@ -69,7 +69,9 @@ inline constexpr const char* kDrumSweepFieldQuantities[] = {
     "log10_inertial_number_at_z2", "delta_theta_plateau_deg", "velocity_decay_length_diameters",
     "mu_s",                   "mu_i_slope_b",                 "creep_friction_ratio",
     "creep_mu_per_delta_theta_deg", "local_deformation_at_zth",
-    "steady_creep_thickness_diameters", "steady_creep_thickness_paper_clock_diameters"};
+    "steady_creep_thickness_diameters", "steady_creep_thickness_paper_clock_diameters",
+    "local_deformation_at_z2",    "steady_creep_thickness_from_z2_diameters",
+    "steady_creep_thickness_from_z2_paper_clock_diameters"};
 
 struct DrumSweepSpread {
   int members = 0;            // members that have the quantity
