@@ -72,6 +72,20 @@ sh_test(
     ],
 )
 
+# The kept lite records (README "Kept lite records"): complete, self-consistent, and pooled by
+# drum_sweep.
+sh_test(
+    name = "lite_records_test",
+    size = "small",
+    srcs = ["lite_records_test.sh"],
+    data = [
+        ":drum_sweep",
+        "drum_tables.py",
+        "lite_records_test.py",
+        "mu_i_cut.py",
+    ] + glob(["lite_records/*"]),
+)
+
 # mu_i_cut.py (README "The narrow walled lite fields") on profiles with a known μ(I).
 sh_test(
     name = "mu_i_cut_test",

@@ -1,0 +1,79 @@
+#!/usr/bin/python3
+"""The kept lite records (lite_records/: each a frame-less run file written by
+`drum_reanalyse --output_run`, with its tables beside it) still load, and each record's tables
+are the ones its /results came from.
+
+Lite fields cost 2-20 core-hours and their 1-4 GB run files do not outlive a working machine;
+the records are what later sweeps (drum_sweep, mu_i_cut.py, alpha_columns.py, plot_drum.py)
+pool. So this checks, per record:
+  * /results holds the scalars a sweep needs, and the seed is in /metadata;
+  * the μ(I) fit that drum_observables.h step 7 made (mu_s, mu_i_slope_b, mu_1, mu_2) is what
+    the record's own profiles.csv gives with that rule (mu_i_cut.py at z_th), so a table and a
+    /results from two different analyses are caught;
+and then that drum_sweep pools all records (it reads the same files a user would pass it).
+"""
+import glob
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+import h5py
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+import mu_i_cut  # noqa: E402
+from drum_tables import read_csv, read_results, run_stem  # noqa: E402
+
+RECORDS = sorted(glob.glob(os.path.join(HERE, "lite_records", "*.h5")))
+NEEDED = ("paper_speed_deg_per_s", "surface_angle_deg", "z_surf_diameters", "z_2_diameters",
+          "z_th_diameters", "delta_theta_plateau_deg", "mu_s", "mu_i_slope_b")
+# profiles.csv keeps every double to 17 digits, so a refit from it gives the run's own fit to
+# rounding (seen: < 1e-15 on a ci record); scaling one row's μ by 1.001 moves μ_s by 6e-5.
+FIT_TOLERANCE = 1e-9
+
+
+class LiteRecordsTest(unittest.TestCase):
+    def test_there_are_records(self):
+        self.assertTrue(RECORDS, "no lite_records/*.h5")
+
+    def test_each_record_is_complete_and_frame_less(self):
+        for record in RECORDS:
+            with self.subTest(record=os.path.basename(record)):
+                results = read_results(record)
+                for name in NEEDED:
+                    self.assertIn(name, results)
+                with h5py.File(record, "r") as f:
+                    self.assertIn("seed", f["metadata"].attrs)
+                    self.assertEqual(len(f["frames"]) if "frames" in f else 0, 0)
+                for table in ("profiles.csv", "boxes.csv"):
+                    self.assertTrue(os.path.exists(run_stem(record) + "." + table), table)
+
+    def test_each_records_fit_comes_from_its_own_profile_table(self):
+        for record in RECORDS:
+            with self.subTest(record=os.path.basename(record)):
+                results = read_results(record)
+                profiles = read_csv(run_stem(record) + ".profiles.csv")
+                inertial, mu = mu_i_cut.fit_points(profiles, results, "z_th")
+                self.assertEqual(inertial.size, results["mu_i_fit_points"])
+                fits = mu_i_cut.fit_mu_i(inertial, mu)
+                for fit, scalar in (("mu_s", "mu_s"), ("b", "mu_i_slope_b"), ("mu_1", "mu_1"),
+                                    ("mu_2", "mu_2")):
+                    self.assertAlmostEqual(fits[fit][0], results[scalar],
+                                           delta=FIT_TOLERANCE, msg=scalar)
+
+    def test_drum_sweep_pools_every_record(self):
+        sweep = os.environ["DRUM_SWEEP"]
+        with tempfile.TemporaryDirectory() as out:
+            prefix = os.path.join(out, "records")
+            subprocess.run([sweep, "--runs=" + ",".join(RECORDS), "--output_prefix=" + prefix],
+                           check=True, stdout=subprocess.DEVNULL)
+            members = read_csv(prefix + ".members.csv")
+            self.assertEqual(members["member"].size, len(RECORDS))
+            self.assertTrue(np.all(np.isfinite(members["surface_angle_deg"])))
+
+
+if __name__ == "__main__":
+    unittest.main()
