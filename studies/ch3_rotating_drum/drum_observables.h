@@ -107,11 +107,11 @@ void AddCreepLayerMeans(const std::vector<analysis::WidthAverage>& friction_rati
 // the thesis drum's half-turn instead: where |γ̇^d|·π/ω_paper = (ω/ω_paper)·|γ̇^d|/2Ω falls
 // below 1 (`drum_to_paper_speed` = ω/ω_paper; 1 at paper scale, where both readings agree).
 // The thesis enters the creep regime at z_2 = z_th; in walled lite drums z_2 (end of the δθ
-// plateau) lies above z_th (velocity), so the same readings are made from z_2 too: local_deformation_at_z2, steady_creep_thickness_from_z2_diameters and
+// plateau) lies above z_th (velocity), so the same readings are made from z_2 too:
+// local_deformation_at_z2, steady_creep_thickness_from_z2_diameters and
 // steady_creep_thickness_from_z2_paper_clock_diameters (thickness below z_2).
 void AddSteadyCreepLayer(const std::vector<analysis::WidthAverage>& local_deformation,
-                         double z_th, double z_2, double d,
-                         double drum_to_paper_speed,
+                         double z_th, double z_2, double d, double drum_to_paper_speed,
                          std::map<std::string, double>* scalars);
 
 // Step 2's whole surface (Fig. C.4), exposed for its test: per frame the surface columns over

@@ -191,8 +191,9 @@ TEST(DrumObservablesTest, CreepLayerMeansSpanTenDiametersBelowZth) {
 
 // The steady-creep layer on a width-averaged |γ̇^d|/2Ω = 20 exp(−z/(2.5 d̄)): it falls through 1
 // at 2.5 ln 20 = 7.49 d̄, so from z_th = 5 d̄ the layer is 2.49 d̄ thick and |γ̇^d|/2Ω(z_th) =
-// 20 e^−2 (from z_2 = 3 d̄, 4.49 d̄); from z_th = 9 d̄ it is already below 1 (thickness 0); rows without a value and
-// non-positive ones are skipped; a profile above 1 to its end gives no thickness.
+// 20 e^−2 (from z_2 = 3 d̄, 4.49 d̄); from z_th = 9 d̄ it is already below 1 (thickness 0);
+// rows without a value and non-positive ones are skipped; a profile above 1 to its end gives
+// no thickness.
 TEST(DrumObservablesTest, SteadyCreepLayerEndsWhereTheLocalDeformationFallsThroughOne) {
   const double d = 1.125e-3;
   std::vector<analysis::WidthAverage> deformation;

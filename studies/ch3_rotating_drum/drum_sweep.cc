@@ -238,16 +238,21 @@ absl::StatusOr<DrumSweepAnalysis> AnalyseDrumSweep(const std::vector<DrumSweepMe
   std::map<std::string, double>& s = out.scalars;
   s["sweep_members"] = static_cast<double>(members.size());
 
-  analysis::Table members_table(
-      {"member", "case", "paper_speed_deg_per_s", "drum_speed_deg_per_s", "froude_number",
-       "surface_angle_deg", "z_surf_diameters", "z_2_diameters", "z_th_diameters",
-       "z_3_diameters", "h_f_diameters", "inertial_number_at_zth", "inertial_number_at_z2",
-       "delta_theta_plateau_deg",
-       "stationary", "mu_i_points", "creep_points", "creep_mu_per_delta_theta_deg",
-       "local_deformation_at_zth", "steady_creep_thickness_diameters",
-       "steady_creep_thickness_paper_clock_diameters", "local_deformation_at_z2",
-       "steady_creep_thickness_from_z2_diameters",
-       "steady_creep_thickness_from_z2_paper_clock_diameters"});
+  // The members table ends with the run's steady-creep scalars, copied as they are.
+  static constexpr const char* kSteadyCreepColumns[] = {
+      "local_deformation_at_zth", "steady_creep_thickness_diameters",
+      "steady_creep_thickness_paper_clock_diameters", "local_deformation_at_z2",
+      "steady_creep_thickness_from_z2_diameters",
+      "steady_creep_thickness_from_z2_paper_clock_diameters"};
+  std::vector<std::string> member_columns = {
+      "member", "case", "paper_speed_deg_per_s", "drum_speed_deg_per_s", "froude_number",
+      "surface_angle_deg", "z_surf_diameters", "z_2_diameters", "z_th_diameters",
+      "z_3_diameters", "h_f_diameters", "inertial_number_at_zth", "inertial_number_at_z2",
+      "delta_theta_plateau_deg",
+      "stationary", "mu_i_points", "creep_points", "creep_mu_per_delta_theta_deg"};
+  member_columns.insert(member_columns.end(), std::begin(kSteadyCreepColumns),
+                        std::end(kSteadyCreepColumns));
+  analysis::Table members_table(std::move(member_columns));
   analysis::Table mu_i_table({"member", "z_over_d", "inertial_number", "friction_ratio"});
   analysis::Table creep_table({"member", "z_over_d", "delta_theta_deg", "friction_ratio"});
   std::vector<double> pooled_i, pooled_mu, creep_delta_theta, creep_mu;
@@ -328,18 +333,16 @@ absl::StatusOr<DrumSweepAnalysis> AnalyseDrumSweep(const std::vector<DrumSweepMe
       }
     }
     field.members.push_back(static_cast<int>(m));
-    members_table.AddRow({static_cast<double>(m), static_cast<double>(case_index), speed,
-                          Scalar(member, "drum_speed_deg_per_s"), Scalar(member, "froude_number"),
-                          Scalar(member, "surface_angle_deg"), z_surf,
-                          Scalar(member, "z_2_diameters"), z_th, z_3, h_f, i_th, i_z2,
-                          Scalar(member, "delta_theta_plateau_deg"), Scalar(member, "stationary"),
-                          static_cast<double>(mu_i_points), static_cast<double>(creep_points),
-                          creep_slopes.back(), Scalar(member, "local_deformation_at_zth"),
-                          Scalar(member, "steady_creep_thickness_diameters"),
-                          Scalar(member, "steady_creep_thickness_paper_clock_diameters"),
-                          Scalar(member, "local_deformation_at_z2"),
-                          Scalar(member, "steady_creep_thickness_from_z2_diameters"),
-                          Scalar(member, "steady_creep_thickness_from_z2_paper_clock_diameters")});
+    std::vector<std::optional<double>> row = {
+        static_cast<double>(m), static_cast<double>(case_index), speed,
+        Scalar(member, "drum_speed_deg_per_s"), Scalar(member, "froude_number"),
+        Scalar(member, "surface_angle_deg"), z_surf,
+        Scalar(member, "z_2_diameters"), z_th, z_3, h_f, i_th, i_z2,
+        Scalar(member, "delta_theta_plateau_deg"), Scalar(member, "stationary"),
+        static_cast<double>(mu_i_points), static_cast<double>(creep_points),
+        creep_slopes.back()};
+    for (const char* name : kSteadyCreepColumns) row.push_back(Scalar(member, name));
+    members_table.AddRow(std::move(row));
   }
   s["members_with_layers"] = layered;
   s["mu_i_points"] = static_cast<double>(pooled_i.size());
