@@ -86,6 +86,19 @@ sh_test(
     ] + glob(["lite_records/*"]),
 )
 
+# plot_panels.py (README "Figures": Figs. 3.4(c), C.5) on grids with known cells and on the kept
+# lite records.
+sh_test(
+    name = "plot_panels_test",
+    size = "small",
+    srcs = ["plot_panels_test.sh"],
+    data = [
+        "drum_tables.py",
+        "plot_panels.py",
+        "plot_panels_test.py",
+    ] + glob(["lite_records/*"]),
+)
+
 # mu_i_cut.py (README "The narrow walled lite fields") on profiles with a known μ(I).
 sh_test(
     name = "mu_i_cut_test",

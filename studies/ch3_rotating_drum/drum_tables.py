@@ -128,3 +128,23 @@ def read_text_format(config):
         return fields
 
     return message(None)
+
+
+def box_grid(boxes, column):
+    """One column of a box table on the (z, x) grid of its box centres: the sorted x and z
+    centres and a len(z) × len(x) array, NaN where the table has no box (or no value)."""
+    xs, zs = np.unique(boxes["x_over_d"]), np.unique(boxes["z_over_d"])
+    grid = np.full((len(zs), len(xs)), np.nan)
+    grid[np.searchsorted(zs, boxes["z_over_d"]), np.searchsorted(xs, boxes["x_over_d"])] = \
+        boxes[column]
+    return xs, zs, grid
+
+
+def depth_where_deformation_falls_below(profiles, results, threshold=1.0):
+    """The first depth below the free surface where the width-averaged local deformation
+    |γ̇^d|/2Ω is under the threshold (the green line of Fig. C.5 at 1), or None where it never
+    is. Above z_surf a box holds a few grazing beads, so the search starts there."""
+    deformation = profiles["local_deformation"]
+    below = np.where(np.isfinite(deformation) & (deformation < threshold) &
+                     (profiles["z_over_d"] > results.get("z_surf_diameters", 0.0)))[0]
+    return float(profiles["z_over_d"][below[0]]) if below.size else None

@@ -18,7 +18,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from drum_tables import read_csv, read_results, run_stem
+from drum_tables import (box_grid, depth_where_deformation_falls_below, read_csv, read_results,
+                         run_stem)
 
 
 def main(run):
@@ -121,10 +122,7 @@ def plot_surface_profile(stem, surface, res):
 
 
 def plot_alpha(stem, boxes, prof, res):
-    xs, zs = np.unique(boxes["x_over_d"]), np.unique(boxes["z_over_d"])
-    alpha = np.full((len(zs), len(xs)), np.nan)
-    for x, z, a in zip(boxes["x_over_d"], boxes["z_over_d"], boxes["alpha_deg"]):
-        alpha[np.searchsorted(zs, z), np.searchsorted(xs, x)] = a
+    xs, zs, alpha = box_grid(boxes, "alpha_deg")
     fig, (grid, side) = plt.subplots(1, 2, figsize=(6, 5), sharey=True,
                                      gridspec_kw={"width_ratios": [max(len(xs), 3), 6]})
     mesh = grid.pcolormesh(xs, zs, alpha, shading="nearest", cmap="viridis", vmin=0, vmax=60)
@@ -136,15 +134,12 @@ def plot_alpha(stem, boxes, prof, res):
     side.errorbar(prof["alpha_deg"][bed], prof["z_over_d"][bed], xerr=prof["alpha_spread_deg"][bed],
                   fmt="o", ms=3, color="k")
     side.set_xlabel(r"$\alpha$ [deg], width average")
-    # The local deformation |γ̇^d|/2Ω falls through 1 once, below the flowing layer.
-    deformation = prof["local_deformation"]
-    below = np.where(np.isfinite(deformation) & (deformation < 1.0) &
-                     (prof["z_over_d"] > res.get("z_surf_diameters", 0.0)))[0]
+    unit_deformation = depth_where_deformation_falls_below(prof, res)
     for ax in (grid, side):
         if "z_th_diameters" in res:
             ax.axhline(res["z_th_diameters"], color="grey", lw=1.0)
-        if below.size:
-            ax.axhline(prof["z_over_d"][below[0]], color="tab:green", lw=1.0)
+        if unit_deformation is not None:
+            ax.axhline(unit_deformation, color="tab:green", lw=1.0)
     grid.invert_yaxis()
     grid.set_title(r"grey $z_{th}$, green $|\dot\gamma^d|/2\Omega = 1$", fontsize=8)
     fig.tight_layout()
