@@ -95,28 +95,20 @@ void AddSteadyCreepLayer(const std::vector<WidthAverage>& local_deformation, dou
                          double z_2, double d, double drum_to_paper_speed,
                          std::map<std::string, double>* scalars) {
   const DepthProfile profile = ProfileOf(local_deformation, /*positive_only=*/true);
-  struct Start {
-    const char* deformation_key;
-    const char* own_clock_key;
-    const char* paper_clock_key;
-    double z;
-  };
-  const Start starts[] = {{"local_deformation_at_zth", "steady_creep_thickness_diameters",
-                           "steady_creep_thickness_paper_clock_diameters", z_th},
-                          {"local_deformation_at_z2", "steady_creep_thickness_from_z2_diameters",
-                           "steady_creep_thickness_from_z2_paper_clock_diameters", z_2}};
-  for (const Start& start : starts) {
+  const std::pair<SteadyCreepKeys, double> starts[] = {{kSteadyCreepFromZth, z_th},
+                                                       {kSteadyCreepFromZ2, z_2}};
+  for (const auto& [keys, z_start] : starts) {
     const absl::StatusOr<double> at_start =
-        analysis::InterpolateProfile(profile, start.z, /*logarithmic=*/true);
-    if (at_start.ok()) (*scalars)[start.deformation_key] = *at_start;
+        analysis::InterpolateProfile(profile, z_start, /*logarithmic=*/true);
+    if (at_start.ok()) (*scalars)[keys.deformation_at_start] = *at_start;
     // Deformation per thesis half-turn = ratio × deformation per own half-turn: it falls
     // through 1 where the drum's own falls through 1/ratio.
     for (const auto& [name, level] :
-         {std::pair<const char*, double>{start.own_clock_key, 1.0},
-          {start.paper_clock_key, 1.0 / drum_to_paper_speed}}) {
+         {std::pair<const char*, double>{keys.thickness_own_clock, 1.0},
+          {keys.thickness_paper_clock, 1.0 / drum_to_paper_speed}}) {
       const absl::StatusOr<std::optional<double>> end =
-          analysis::DepthFallingBelow(profile, start.z, level);
-      if (end.ok() && end->has_value()) (*scalars)[name] = (**end - start.z) / d;
+          analysis::DepthFallingBelow(profile, z_start, level);
+      if (end.ok() && end->has_value()) (*scalars)[name] = (**end - z_start) / d;
     }
   }
 }

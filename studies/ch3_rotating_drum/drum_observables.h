@@ -114,6 +114,20 @@ void AddSteadyCreepLayer(const std::vector<analysis::WidthAverage>& local_deform
                          double z_th, double z_2, double d, double drum_to_paper_speed,
                          std::map<std::string, double>* scalars);
 
+// The scalars AddSteadyCreepLayer writes from one start depth, named once for it and for the
+// sweep that copies them (drum_sweep's members table).
+struct SteadyCreepKeys {
+  const char* deformation_at_start;
+  const char* thickness_own_clock;
+  const char* thickness_paper_clock;
+};
+inline constexpr SteadyCreepKeys kSteadyCreepFromZth = {
+    "local_deformation_at_zth", "steady_creep_thickness_diameters",
+    "steady_creep_thickness_paper_clock_diameters"};
+inline constexpr SteadyCreepKeys kSteadyCreepFromZ2 = {
+    "local_deformation_at_z2", "steady_creep_thickness_from_z2_diameters",
+    "steady_creep_thickness_from_z2_paper_clock_diameters"};
+
 // Step 2's whole surface (Fig. C.4), exposed for its test: per frame the surface columns over
 // |h| <= kSurfaceProfileReach · drum_radius and a line per end segment; adds
 // surface_angle_upper_end_deg / _lower_end_deg (the upper end is the one the central line of

@@ -239,19 +239,20 @@ absl::StatusOr<DrumSweepAnalysis> AnalyseDrumSweep(const std::vector<DrumSweepMe
   s["sweep_members"] = static_cast<double>(members.size());
 
   // The members table ends with the run's steady-creep scalars, copied as they are.
-  static constexpr const char* kSteadyCreepColumns[] = {
-      "local_deformation_at_zth", "steady_creep_thickness_diameters",
-      "steady_creep_thickness_paper_clock_diameters", "local_deformation_at_z2",
-      "steady_creep_thickness_from_z2_diameters",
-      "steady_creep_thickness_from_z2_paper_clock_diameters"};
+  std::vector<std::string> steady_creep_columns;
+  for (const SteadyCreepKeys& keys : {kSteadyCreepFromZth, kSteadyCreepFromZ2}) {
+    steady_creep_columns.insert(steady_creep_columns.end(),
+                                {keys.deformation_at_start, keys.thickness_own_clock,
+                                 keys.thickness_paper_clock});
+  }
   std::vector<std::string> member_columns = {
       "member", "case", "paper_speed_deg_per_s", "drum_speed_deg_per_s", "froude_number",
       "surface_angle_deg", "z_surf_diameters", "z_2_diameters", "z_th_diameters",
       "z_3_diameters", "h_f_diameters", "inertial_number_at_zth", "inertial_number_at_z2",
       "delta_theta_plateau_deg",
       "stationary", "mu_i_points", "creep_points", "creep_mu_per_delta_theta_deg"};
-  member_columns.insert(member_columns.end(), std::begin(kSteadyCreepColumns),
-                        std::end(kSteadyCreepColumns));
+  member_columns.insert(member_columns.end(), steady_creep_columns.begin(),
+                        steady_creep_columns.end());
   analysis::Table members_table(std::move(member_columns));
   analysis::Table mu_i_table({"member", "z_over_d", "inertial_number", "friction_ratio"});
   analysis::Table creep_table({"member", "z_over_d", "delta_theta_deg", "friction_ratio"});
@@ -341,7 +342,7 @@ absl::StatusOr<DrumSweepAnalysis> AnalyseDrumSweep(const std::vector<DrumSweepMe
         Scalar(member, "delta_theta_plateau_deg"), Scalar(member, "stationary"),
         static_cast<double>(mu_i_points), static_cast<double>(creep_points),
         creep_slopes.back()};
-    for (const char* name : kSteadyCreepColumns) row.push_back(Scalar(member, name));
+    for (const std::string& name : steady_creep_columns) row.push_back(Scalar(member, name));
     members_table.AddRow(std::move(row));
   }
   s["members_with_layers"] = layered;
