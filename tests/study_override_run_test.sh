@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # --set through a study binary: an overridden run equals the run of a config file edited the
 # same way (frames, time series and results, value for value), its run file keeps the
-# overridden config, and a bad override stops the run before anything is written.
+# overridden config, and a bad override stops the run before anything is written; the run
+# file's metadata numbers are kept to 17 digits.
 set -euo pipefail
 binary="$1"; config="$2"
 out="${TEST_TMPDIR:-$(mktemp -d)}"
@@ -55,6 +56,14 @@ for expected in ("seed: 2", "sliding_friction: 0.3", "duration_s: 0.01"):
         sys.exit("the run file's config lacks %r" % expected)
 with open(out + "/stored.pbtxt", "w") as stored:
     stored.write(text)
+# The run's time step, k_n and mean diameter are kept to 17 digits, so a re-analysis reads back
+# the doubles the run used (at six digits k_n of a drum run lost 1.6e-6 of itself).
+with h5py.File(out + "/plain/tiny_collapse.h5", "r") as run:
+    for key in ("time_step_s", "normal_stiffness_n_per_m", "mean_diameter_m"):
+        kept = run["metadata/extra"][key][()]
+        kept = kept.decode() if isinstance(kept, bytes) else str(kept)
+        if kept != "%.17g" % float(kept):
+            sys.exit("metadata %s = %r is not kept to 17 digits" % (key, kept))
 print("overridden run = edited config's run over %d datasets; config kept with its overrides"
       % len(overridden))
 PY

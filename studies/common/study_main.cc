@@ -8,6 +8,7 @@
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "google/protobuf/text_format.h"
 #include "granular/common/status_macros.h"
@@ -73,9 +74,12 @@ absl::Status WriteRunFile(const std::string& path, const proto::Study& study,
   metadata.seed = study.seed();
   metadata.project_version = kProjectVersion;
   metadata.dimension = study.dimension();
-  metadata.extra["time_step_s"] = absl::StrCat(record.info.time_step);
-  metadata.extra["normal_stiffness_n_per_m"] = absl::StrCat(record.info.normal_stiffness);
-  metadata.extra["mean_diameter_m"] = absl::StrCat(record.info.mean_diameter);
+  // Re-analysis (drum_reanalyse) reads these back: at StrCat's six digits k_n lost 1.6e-6 of
+  // itself and moved a re-read observable in its sixth digit; %.17g gives the double back.
+  metadata.extra["time_step_s"] = absl::StrFormat("%.17g", record.info.time_step);
+  metadata.extra["normal_stiffness_n_per_m"] =
+      absl::StrFormat("%.17g", record.info.normal_stiffness);
+  metadata.extra["mean_diameter_m"] = absl::StrFormat("%.17g", record.info.mean_diameter);
   PutStageRecords(study, record, metadata);
   ASSIGN_OR_RETURN(RunWriter writer, RunWriter::Create(path, metadata));
   for (const Snapshot& frame : record.frames) RETURN_IF_ERROR(writer.AppendFrame(frame));
