@@ -84,7 +84,8 @@ def main(args):
     rows = [("delta_theta_deg", r"$\delta\theta$ [deg]", "magma")]
     if all("alpha_deg" in p["boxes"] for p in panels):
         rows.append(("alpha_deg", r"$\alpha$ [deg]", "viridis"))
-    widths = [max(len(np.unique(p["boxes"]["x_over_d"])), 2) for p in panels]
+    # Widths to scale, but a 3-box periodic slice still wide enough for its tick labels.
+    widths = [max(len(np.unique(p["boxes"]["x_over_d"])), 5) for p in panels]
     fig, axes = plt.subplots(len(rows), len(panels), sharey=True, squeeze=False,
                              figsize=(1.2 + 0.16 * sum(widths) + 0.4 * len(panels),
                                       4.2 * len(rows)),
@@ -98,6 +99,7 @@ def main(args):
                                  vmax=high)
             draw_lines(ax, panel)
             ax.set_xlabel(r"$x/\bar d$")
+            ax.locator_params(axis="x", nbins=4)
             if row == 0:
                 ax.set_title(panel["label"], fontsize=8)
         axes[row][0].set_ylabel(r"$z/\bar d$")
