@@ -140,6 +140,14 @@ def box_grid(boxes, column):
     return xs, zs, grid
 
 
+def thesis_clock_level(results):
+    """The |γ̇^d|/2Ω on the drum's own clock that is one deformation per half-turn of the
+    thesis's drum: a scaled drum turns ω/ω_paper times faster at equal Froude number, so the
+    level is ω_paper/ω. None at paper scale, where the two clocks are one."""
+    ratio = results["drum_speed_deg_per_s"] / results["paper_speed_deg_per_s"]
+    return 1.0 / ratio if abs(ratio - 1.0) > 1e-6 else None
+
+
 def depth_where_deformation_falls_below(profiles, results, threshold=1.0):
     """The first depth below the free surface where the width-averaged local deformation
     |γ̇^d|/2Ω is under the threshold (the green line of Fig. C.5 at 1), or None where it never

@@ -19,7 +19,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from drum_tables import (box_grid, depth_where_deformation_falls_below, read_csv, read_results,
-                         run_stem)
+                         run_stem, thesis_clock_level)
 
 
 def main(run):
@@ -49,11 +49,10 @@ def main(run):
     twin.legend(handles, [h.get_label() for h in handles], fontsize=7, loc="upper center",
                 framealpha=0.9)
     twin.axhline(1.0, color="tab:green", lw=0.8)
-    # The same threshold on the thesis drum's clock: a scaled drum turns ω/ω_paper times faster,
-    # so one deformation per thesis half-turn is ω_paper/ω per own half-turn.
-    ratio = res["drum_speed_deg_per_s"] / res["paper_speed_deg_per_s"]
-    if abs(ratio - 1.0) > 1e-6:
-        twin.axhline(1.0 / ratio, color="tab:green", lw=0.8, ls="--")
+    # The same threshold on the thesis drum's clock.
+    thesis_level = thesis_clock_level(res)
+    if thesis_level is not None:
+        twin.axhline(thesis_level, color="tab:green", lw=0.8, ls="--")
     twin.set_ylabel(r"$|\dot\gamma^d|/2\Omega$", color="tab:green")
     bottom.set_ylabel(r"$\delta\theta$ [deg]", color="tab:blue")
     bottom.set_xlabel(r"$z/\bar d$")

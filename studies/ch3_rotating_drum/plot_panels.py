@@ -21,7 +21,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from drum_tables import (box_grid, depth_where_deformation_falls_below, read_csv, read_results,
-                         run_stem, runs_and_flag)
+                         run_stem, runs_and_flag, thesis_clock_level)
 
 # The thesis's left-to-right order of Figs. 3.4(c) and C.5.
 _CASE_ORDER = {"w10": 0, "periodic": 1, "w21": 2}
@@ -44,7 +44,7 @@ def read_panel(run):
     stem = run_stem(run)
     results = read_results(run)
     label, order = case_of(stem)
-    return {"run": run, "label": label, "order": order, "results": results,
+    return {"label": label, "order": order, "results": results,
             "boxes": read_csv(stem + ".boxes.csv"),
             "profiles": read_csv(stem + ".profiles.csv")}
 
@@ -64,10 +64,9 @@ def draw_lines(ax, panel):
     own = depth_where_deformation_falls_below(profiles, results)
     if own is not None:
         ax.axhline(own, color="tab:green", lw=1.0)
-    # One deformation per thesis half-turn is ω_paper/ω per own half-turn (plot_drum.py).
-    ratio = results["drum_speed_deg_per_s"] / results["paper_speed_deg_per_s"]
-    if abs(ratio - 1.0) > 1e-6:
-        thesis_clock = depth_where_deformation_falls_below(profiles, results, 1.0 / ratio)
+    thesis_level = thesis_clock_level(results)
+    if thesis_level is not None:
+        thesis_clock = depth_where_deformation_falls_below(profiles, results, thesis_level)
         if thesis_clock is not None:
             ax.axhline(thesis_clock, color="tab:green", lw=1.0, ls="--")
 
