@@ -52,8 +52,8 @@ TEST(CheckpointRestartTest, RestartedRunIsBitIdentical) {
   ASSERT_TRUE(uninterrupted.ok()) << uninterrupted.status();
 
   options.checkpoint_path = checkpoint;
-  // Checkpoints every 1000 steps; dying at 6500 leaves the one of step 6000 (which is inside the
-  // second stage, after the tube walls were removed).
+  // Checkpoints at the first rebuild after every 1000 steps; dying at 6500, between two, leaves
+  // the last one taken before it.
   options.abort_after_step = 6500;
   auto killed = RunStudy(*study, options);
   ASSERT_TRUE(killed.ok()) << killed.status();
@@ -68,6 +68,52 @@ TEST(CheckpointRestartTest, RestartedRunIsBitIdentical) {
   EXPECT_EQ(uninterrupted->stage_end_reasons, (std::vector<std::string>{"duration", "duration"}));
 }
 
+// Checkpoints wait for a step that rebuilt the neighbour lists anyway, so how often they are
+// taken, and whether a file is written, leaves the trajectory alone.
+TEST(CheckpointRestartTest, CheckpointIntervalDoesNotChangeTheRun) {
+  auto study = LoadStudy("tests/configs/tiny_collapse.pbtxt");
+  ASSERT_TRUE(study.ok()) << study.status();
+  RunOptions options;
+  options.base_dir = "tests/configs";
+  options.quiet = true;
+  study->mutable_output()->set_checkpoint_interval_steps(0);
+  auto without = RunStudy(*study, options);
+  ASSERT_TRUE(without.ok()) << without.status();
+  for (const int64_t interval : {700, 1000}) {
+    SCOPED_TRACE(interval);
+    study->mutable_output()->set_checkpoint_interval_steps(interval);
+    options.checkpoint_path =
+        std::string(std::getenv("TEST_TMPDIR")) + "/interval" + std::to_string(interval) + ".ckpt";
+    auto with = RunStudy(*study, options);
+    ASSERT_TRUE(with.ok()) << with.status();
+    ExpectSameRun(*with, *without);
+  }
+}
+
+// An interval shorter than the gaps between rebuilds makes the runner force rebuilds; a restart
+// from such a checkpoint still ends bit-identical to the uninterrupted run of that interval.
+TEST(CheckpointRestartTest, ForcedRebuildCheckpointsRestartBitIdentical) {
+  auto study = LoadStudy("tests/configs/tiny_collapse.pbtxt");
+  ASSERT_TRUE(study.ok()) << study.status();
+  study->mutable_output()->set_checkpoint_interval_steps(3);
+  RunOptions options;
+  options.base_dir = "tests/configs";
+  options.quiet = true;
+  auto uninterrupted = RunStudy(*study, options);
+  ASSERT_TRUE(uninterrupted.ok()) << uninterrupted.status();
+
+  options.checkpoint_path = std::string(std::getenv("TEST_TMPDIR")) + "/forced.ckpt";
+  options.abort_after_step = 6500;
+  auto killed = RunStudy(*study, options);
+  ASSERT_TRUE(killed.ok()) << killed.status();
+  ASSERT_TRUE(killed->aborted);
+  options.abort_after_step = -1;
+  options.restart = true;
+  auto restarted = RunStudy(*study, options);
+  ASSERT_TRUE(restarted.ok()) << restarted.status();
+  ExpectSameRun(*restarted, *uninterrupted);
+}
+
 TEST(CheckpointRestartTest, RefusesCheckpointOfAnotherConfig) {
   auto study = LoadStudy("tests/configs/tiny_collapse.pbtxt");
   ASSERT_TRUE(study.ok());
@@ -76,14 +122,16 @@ TEST(CheckpointRestartTest, RefusesCheckpointOfAnotherConfig) {
   options.base_dir = "tests/configs";
   options.quiet = true;
   options.checkpoint_path = checkpoint;
-  options.abort_after_step = 1000;
+  // Past the first interval and the rebuild that takes its checkpoint.
+  options.abort_after_step = 1500;
   ASSERT_TRUE(RunStudy(*study, options).ok());
   study->set_seed(study->seed() + 1);
   options.restart = true;
   options.abort_after_step = -1;
   const auto restarted = RunStudy(*study, options);
   ASSERT_FALSE(restarted.ok());
-  EXPECT_NE(restarted.status().message().find("different config"), std::string::npos);
+  EXPECT_NE(restarted.status().message().find("different config"), std::string::npos)
+      << restarted.status().message();
 }
 
 TEST(CheckpointRestartTest, LengthenedLastStageContinuesLikeAFreshRun) {

@@ -155,7 +155,8 @@ class DemSystem {
   SystemState Save() const;
 
   // One step of the configured integrator. `force_rebuild` rebuilds the neighbour list in this
-  // step (used at checkpoint steps, so a restart rebuilds from the same configuration). Returns
+  // step (for a checkpoint that has waited a whole interval for a rebuild: a restart rebuilds
+  // from the saved configuration, so checkpoints are taken on rebuild steps only). Returns
   // an error naming the step, particle and quantity when a guard trips.
   absl::Status Step(bool force_rebuild = false);
 

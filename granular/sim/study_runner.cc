@@ -19,6 +19,9 @@
 namespace granular {
 namespace {
 
+// The smallest multiple of `every` (> 0) above `step`.
+int64_t FirstMultipleAfter(int64_t step, int64_t every) { return (step / every + 1) * every; }
+
 using Clock = std::chrono::steady_clock;
 
 // Progress is redrawn at most this often, so printing never costs measurable time.
@@ -136,8 +139,12 @@ absl::StatusOr<RunRecord> RunStudy(const proto::Study& study, const RunOptions& 
       study.output().time_series_interval_s() > 0.0
           ? std::max<int64_t>(1, std::llround(study.output().time_series_interval_s() / dt))
           : std::max<int64_t>(1, planned_steps / 100);
-  // Neighbour lists are rebuilt at every checkpoint step whether or not a checkpoint file is
-  // written, so the output never depends on --checkpoint being given.
+  // A restart rebuilds the neighbour lists from the saved positions, and a rebuild reorders the
+  // particles, so a checkpoint is taken only on a step that rebuilt anyway: then neither
+  // --checkpoint nor the interval changes the trajectory. Once an interval's step is passed the
+  // checkpoint waits for the next rebuild; a system that has not rebuilt for a further whole
+  // interval (nothing moved half a skin) is made to rebuild, and only such a run depends on the
+  // interval.
   const int64_t checkpoint_every = study.output().checkpoint_interval_steps();
   const bool write_checkpoints = !options.checkpoint_path.empty();
   const bool with_contacts = study.output().write_contacts();
@@ -237,6 +244,10 @@ absl::StatusOr<RunRecord> RunStudy(const proto::Study& study, const RunOptions& 
     return WriteCheckpointFile(options.checkpoint_path, config_text, out.bytes());
   };
 
+  // After a restart this is the step the uninterrupted run set when it wrote the checkpoint.
+  int64_t checkpoint_due_step =
+      checkpoint_every > 0 ? FirstMultipleAfter(system.step_count(), checkpoint_every) : 0;
+
   const bool terminal = !options.quiet && isatty(STDERR_FILENO);
   const bool progress = !options.quiet;
   const double progress_interval =
@@ -262,8 +273,11 @@ absl::StatusOr<RunRecord> RunStudy(const proto::Study& study, const RunOptions& 
     std::string end_reason = "duration";
     while (!stage_done) {
       const int64_t next = system.step_count() + 1;
-      const bool checkpoint_now = checkpoint_every > 0 && next % checkpoint_every == 0;
-      const absl::Status step_status = system.Step(/*force_rebuild=*/checkpoint_now);
+      const bool checkpoint_due = checkpoint_every > 0 && next >= checkpoint_due_step;
+      const bool force_rebuild = checkpoint_due && next >= checkpoint_due_step + checkpoint_every;
+      const int64_t rebuilds_before = system.rebuild_count();
+      const absl::Status step_status = system.Step(force_rebuild);
+      const bool checkpoint_now = checkpoint_due && system.rebuild_count() > rebuilds_before;
       if (!step_status.ok()) {
         return absl::Status(step_status.code(),
                             absl::StrCat("stage '", stage.name(), "': ", step_status.message(),
@@ -324,7 +338,10 @@ absl::StatusOr<RunRecord> RunStudy(const proto::Study& study, const RunOptions& 
         record.stage_end_reasons.emplace_back();
       }
       if (stage_done) ++runner.stage;
-      if (checkpoint_now && write_checkpoints) RETURN_IF_ERROR(write_checkpoint());
+      if (checkpoint_now) {
+        checkpoint_due_step = FirstMultipleAfter(step, checkpoint_every);
+        if (write_checkpoints) RETURN_IF_ERROR(write_checkpoint());
+      }
       if (progress) {
         const Clock::time_point now = Clock::now();
         const double since = std::chrono::duration<double>(now - last_report).count();

@@ -27,8 +27,9 @@ ABSL_FLAG(std::string, output_dir, "",
           "else ./out/<study>.");
 ABSL_FLAG(int, threads, 0, "OpenMP threads (0 = config or machine default). Output does not "
                            "depend on it.");
-ABSL_FLAG(std::string, checkpoint, "", "Checkpoint file (written every "
-                                       "output.checkpoint_interval_steps steps).");
+ABSL_FLAG(std::string, checkpoint, "",
+          "Checkpoint file, written every output.checkpoint_interval_steps steps (on the first "
+          "neighbour rebuild after each interval; the trajectory does not depend on either).");
 ABSL_FLAG(bool, restart, false,
           "Continue from --checkpoint. The config (with its --set) must be the one the "
           "checkpoint was written for, except output.path and the duration_s of stages the "
