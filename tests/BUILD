@@ -29,12 +29,27 @@ cc_test(
     ],
 )
 
+cc_library(
+    name = "restart_testing",
+    testonly = True,
+    srcs = ["restart_testing.cc"],
+    hdrs = ["restart_testing.h"],
+    visibility = ["//tests:__subpackages__"],
+    deps = [
+        "//granular/sim:study_runner",
+        "//proto:granular_cc_proto",
+        "@system_libs//:absl",
+        "@system_libs//:gtest",
+    ],
+)
+
 cc_test(
     name = "checkpoint_restart_test",
     size = "medium",
     srcs = ["checkpoint_restart_test.cc"],
     data = ["configs/tiny_collapse.pbtxt"],
     deps = [
+        ":restart_testing",
         "//granular/sim:study_config",
         "//granular/sim:study_runner",
         "@system_libs//:gtest_main",

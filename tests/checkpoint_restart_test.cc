@@ -2,43 +2,16 @@
 // never interrupted (the stop happens between checkpoints, as a SIGKILL would); a finished run
 // whose last stage is lengthened continues from its last checkpoint into the same bits as a
 // fresh run of the longer config.
-#include <cstdio>
-#include <cstring>
+#include <cstdlib>
 #include <string>
 
 #include "granular/sim/study_config.h"
 #include "granular/sim/study_runner.h"
 #include "gtest/gtest.h"
+#include "tests/restart_testing.h"
 
 namespace granular {
 namespace {
-
-template <typename T>
-bool SameBytes(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), sizeof(T) * a.size()) == 0;
-}
-
-// Every frame's particles and contacts, the time series and the stage records, byte for byte.
-void ExpectSameRun(const RunRecord& restarted, const RunRecord& uninterrupted) {
-  ASSERT_EQ(restarted.frames.size(), uninterrupted.frames.size());
-  for (size_t f = 0; f < restarted.frames.size(); ++f) {
-    const Snapshot& a = restarted.frames[f];
-    const Snapshot& b = uninterrupted.frames[f];
-    EXPECT_EQ(a.step, b.step);
-    EXPECT_TRUE(SameBytes(a.particles.positions, b.particles.positions)) << "frame " << f;
-    EXPECT_TRUE(SameBytes(a.particles.velocities, b.particles.velocities)) << "frame " << f;
-    EXPECT_TRUE(SameBytes(a.particles.angular_velocities, b.particles.angular_velocities));
-    EXPECT_TRUE(SameBytes(a.contacts.normal_forces, b.contacts.normal_forces)) << "frame " << f;
-    EXPECT_TRUE(SameBytes(a.contacts.tangential_forces, b.contacts.tangential_forces));
-  }
-  EXPECT_TRUE(SameBytes(restarted.time_series.times, uninterrupted.time_series.times));
-  EXPECT_TRUE(SameBytes(restarted.stage_start_times_s, uninterrupted.stage_start_times_s));
-  EXPECT_EQ(restarted.stage_end_reasons, uninterrupted.stage_end_reasons);
-  ASSERT_EQ(restarted.time_series.samples.size(), uninterrupted.time_series.samples.size());
-  for (size_t k = 0; k < restarted.time_series.samples.size(); ++k) {
-    EXPECT_TRUE(SameBytes(restarted.time_series.samples[k], uninterrupted.time_series.samples[k]));
-  }
-}
 
 TEST(CheckpointRestartTest, RestartedRunIsBitIdentical) {
   auto study = LoadStudy("tests/configs/tiny_collapse.pbtxt");
@@ -54,17 +27,9 @@ TEST(CheckpointRestartTest, RestartedRunIsBitIdentical) {
   options.checkpoint_path = checkpoint;
   // Checkpoints at the first rebuild after every 1000 steps; dying at 6500, between two, leaves
   // the last one taken before it.
-  options.abort_after_step = 6500;
-  auto killed = RunStudy(*study, options);
-  ASSERT_TRUE(killed.ok()) << killed.status();
-  ASSERT_TRUE(killed->aborted);
-
-  options.abort_after_step = -1;
-  options.restart = true;
-  auto restarted = RunStudy(*study, options);
+  auto restarted = KillAndRestart(*study, options, 6500);
   ASSERT_TRUE(restarted.ok()) << restarted.status();
-
-  ExpectSameRun(*restarted, *uninterrupted);
+  ExpectSameRun(*restarted, *uninterrupted, "restarted vs uninterrupted");
   EXPECT_EQ(uninterrupted->stage_end_reasons, (std::vector<std::string>{"duration", "duration"}));
 }
 
@@ -86,7 +51,7 @@ TEST(CheckpointRestartTest, CheckpointIntervalDoesNotChangeTheRun) {
         std::string(std::getenv("TEST_TMPDIR")) + "/interval" + std::to_string(interval) + ".ckpt";
     auto with = RunStudy(*study, options);
     ASSERT_TRUE(with.ok()) << with.status();
-    ExpectSameRun(*with, *without);
+    ExpectSameRun(*with, *without, "with vs without checkpoints");
   }
 }
 
@@ -103,15 +68,9 @@ TEST(CheckpointRestartTest, ForcedRebuildCheckpointsRestartBitIdentical) {
   ASSERT_TRUE(uninterrupted.ok()) << uninterrupted.status();
 
   options.checkpoint_path = std::string(std::getenv("TEST_TMPDIR")) + "/forced.ckpt";
-  options.abort_after_step = 6500;
-  auto killed = RunStudy(*study, options);
-  ASSERT_TRUE(killed.ok()) << killed.status();
-  ASSERT_TRUE(killed->aborted);
-  options.abort_after_step = -1;
-  options.restart = true;
-  auto restarted = RunStudy(*study, options);
+  auto restarted = KillAndRestart(*study, options, 6500);
   ASSERT_TRUE(restarted.ok()) << restarted.status();
-  ExpectSameRun(*restarted, *uninterrupted);
+  ExpectSameRun(*restarted, *uninterrupted, "restarted vs uninterrupted, interval 3");
 }
 
 TEST(CheckpointRestartTest, RefusesCheckpointOfAnotherConfig) {
@@ -158,7 +117,7 @@ TEST(CheckpointRestartTest, LengthenedLastStageContinuesLikeAFreshRun) {
   auto lengthened = RunStudy(long_run, options);
   ASSERT_TRUE(lengthened.ok()) << lengthened.status();
   ASSERT_EQ(lengthened->steps, fresh->steps);
-  ExpectSameRun(*lengthened, *fresh);
+  ExpectSameRun(*lengthened, *fresh, "lengthened vs fresh");
 
   // Shortened to end before the checkpoint it restarts from: refused, naming the stage.
   proto::Study too_short = *short_run;

@@ -70,6 +70,7 @@ cc_test(
     srcs = ["study_restart_test.cc"],
     deps = [
         "//granular/sim:study_config",
+        "//tests:restart_testing",
         "//granular/sim:study_runner",
         "@system_libs//:gtest_main",
     ],

@@ -4,13 +4,12 @@
 // 2 threads equals the one on 1. The config: 64 beads (d = 1 mm) inside a 6 mm box membrane of
 // 0.5 mm spheres under gravity, the pressure ramping to 2 kPa over the run. Exact comparison.
 #include <cstdlib>
-#include <cstring>
 #include <string>
-#include <vector>
 
 #include "granular/sim/study_config.h"
 #include "granular/sim/study_runner.h"
 #include "gtest/gtest.h"
+#include "tests/restart_testing.h"
 
 namespace granular {
 namespace {
@@ -46,28 +45,6 @@ constexpr char kConfig[] = R"pb(
            checkpoint_interval_steps: 500 }
 )pb";
 
-template <typename T>
-bool SameBytes(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), sizeof(T) * a.size()) == 0;
-}
-
-void ExpectSame(const RunRecord& a, const RunRecord& b, const char* what) {
-  ASSERT_EQ(a.frames.size(), b.frames.size()) << what;
-  for (size_t f = 0; f < a.frames.size(); ++f) {
-    EXPECT_EQ(a.frames[f].step, b.frames[f].step) << what;
-    EXPECT_TRUE(SameBytes(a.frames[f].particles.positions, b.frames[f].particles.positions))
-        << what << ", frame " << f;
-    EXPECT_TRUE(SameBytes(a.frames[f].particles.velocities, b.frames[f].particles.velocities))
-        << what << ", frame " << f;
-    EXPECT_TRUE(SameBytes(a.frames[f].contacts.normal_forces, b.frames[f].contacts.normal_forces))
-        << what << ", frame " << f;
-  }
-  ASSERT_EQ(a.time_series.samples.size(), b.time_series.samples.size()) << what;
-  for (size_t k = 0; k < a.time_series.samples.size(); ++k) {
-    EXPECT_TRUE(SameBytes(a.time_series.samples[k], b.time_series.samples[k])) << what;
-  }
-}
-
 TEST(MembraneStudyRestartTest, RestartAndThreadsAreBitIdentical) {
   auto study = ParseStudy(kConfig, "inline.pbtxt");
   ASSERT_TRUE(study.ok()) << study.status();
@@ -83,15 +60,10 @@ TEST(MembraneStudyRestartTest, RestartAndThreadsAreBitIdentical) {
   EXPECT_FALSE(uninterrupted->frames.back().contacts.first_ids.empty());
 
   options.checkpoint_path = std::string(std::getenv("TEST_TMPDIR")) + "/membrane.ckpt";
-  options.abort_after_step = 1200;  // after the checkpoint at step 1000, inside the ramp
-  auto killed = RunStudy(*study, options);
-  ASSERT_TRUE(killed.ok()) << killed.status();
-  ASSERT_TRUE(killed->aborted);
-  options.abort_after_step = -1;
-  options.restart = true;
-  auto restarted = RunStudy(*study, options);
+  // Killed inside the ramp; it restarts from the last checkpoint taken (on a rebuild) before.
+  auto restarted = KillAndRestart(*study, options, 1200);
   ASSERT_TRUE(restarted.ok()) << restarted.status();
-  ExpectSame(*uninterrupted, *restarted, "uninterrupted vs restarted");
+  ExpectSameRun(*uninterrupted, *restarted, "uninterrupted vs restarted");
 
   RunOptions two_threads;
   two_threads.base_dir = ".";
@@ -99,7 +71,7 @@ TEST(MembraneStudyRestartTest, RestartAndThreadsAreBitIdentical) {
   two_threads.threads = 2;
   auto parallel = RunStudy(*study, two_threads);
   ASSERT_TRUE(parallel.ok()) << parallel.status();
-  ExpectSame(*uninterrupted, *parallel, "1 vs 2 threads");
+  ExpectSameRun(*uninterrupted, *parallel, "1 vs 2 threads");
 }
 
 }  // namespace

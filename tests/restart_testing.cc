@@ -1,0 +1,56 @@
+#include "tests/restart_testing.h"
+
+#include <filesystem>
+
+#include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
+#include "gtest/gtest.h"
+
+namespace granular {
+
+void ExpectSameRun(const RunRecord& a, const RunRecord& b, const std::string& what) {
+  ASSERT_EQ(a.frames.size(), b.frames.size()) << what;
+  for (size_t f = 0; f < a.frames.size(); ++f) {
+    const Snapshot& x = a.frames[f];
+    const Snapshot& y = b.frames[f];
+    EXPECT_EQ(x.step, y.step) << what << ", frame " << f;
+    EXPECT_TRUE(SameBytes(x.particles.positions, y.particles.positions)) << what << ", frame " << f;
+    EXPECT_TRUE(SameBytes(x.particles.velocities, y.particles.velocities))
+        << what << ", frame " << f;
+    EXPECT_TRUE(SameBytes(x.particles.angular_velocities, y.particles.angular_velocities))
+        << what << ", frame " << f;
+    EXPECT_TRUE(SameBytes(x.contacts.normal_forces, y.contacts.normal_forces))
+        << what << ", frame " << f;
+    EXPECT_TRUE(SameBytes(x.contacts.tangential_forces, y.contacts.tangential_forces))
+        << what << ", frame " << f;
+  }
+  EXPECT_TRUE(SameBytes(a.time_series.times, b.time_series.times)) << what;
+  EXPECT_TRUE(SameBytes(a.stage_start_times_s, b.stage_start_times_s)) << what;
+  EXPECT_EQ(a.stage_end_reasons, b.stage_end_reasons) << what;
+  ASSERT_EQ(a.time_series.samples.size(), b.time_series.samples.size()) << what;
+  for (size_t k = 0; k < a.time_series.samples.size(); ++k) {
+    EXPECT_TRUE(SameBytes(a.time_series.samples[k], b.time_series.samples[k]))
+        << what << ", sample " << k;
+  }
+}
+
+absl::StatusOr<RunRecord> KillAndRestart(const proto::Study& study, RunOptions options,
+                                         int64_t abort_after_step) {
+  options.restart = false;
+  options.abort_after_step = abort_after_step;
+  absl::StatusOr<RunRecord> killed = RunStudy(study, options);
+  if (!killed.ok()) return killed.status();
+  if (!killed->aborted) {
+    return absl::FailedPreconditionError(
+        absl::StrCat("the run finished before step ", abort_after_step));
+  }
+  if (!std::filesystem::exists(options.checkpoint_path)) {
+    return absl::FailedPreconditionError(
+        absl::StrCat("no checkpoint written before step ", abort_after_step));
+  }
+  options.abort_after_step = -1;
+  options.restart = true;
+  return RunStudy(study, options);
+}
+
+}  // namespace granular
