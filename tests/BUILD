@@ -34,7 +34,7 @@ cc_library(
     testonly = True,
     srcs = ["restart_testing.cc"],
     hdrs = ["restart_testing.h"],
-    visibility = ["//tests:__subpackages__"],
+    visibility = ["//visibility:public"],
     deps = [
         "//granular/sim:study_runner",
         "//proto:granular_cc_proto",
@@ -57,7 +57,8 @@ cc_test(
 )
 
 # Shell tests that drive the column-collapse study binary on the tiny fixture: determinism
-# across thread counts, --set overrides, restart after SIGKILL, and a lengthened restart.
+# across thread counts, --set overrides, restart after SIGKILL, a lengthened restart, and
+# --reanalyse of a finished run.
 [sh_test(
     name = name,
     size = "medium",
@@ -75,6 +76,7 @@ cc_test(
     "study_override_run_test",
     "sigkill_restart_test",
     "lengthen_restart_test",
+    "study_reanalyse_test",
 ]]
 
 cc_test(

@@ -122,6 +122,13 @@ void GetStageRecords(const proto::Study& study, const RunMetadata& metadata, Run
   }
 }
 
+const std::vector<std::string>& RunTimeSeriesNames() {
+  static const std::vector<std::string>* const names = new std::vector<std::string>{
+      "kinetic_energy_j",   "potential_energy_j", "elastic_energy_j", "center_of_mass_x_m",
+      "center_of_mass_y_m", "center_of_mass_z_m", "contact_count",    "max_speed_m_per_s"};
+  return *names;
+}
+
 absl::StatusOr<RunRecord> RunStudy(const proto::Study& study, const RunOptions& options) {
   ASSIGN_OR_RETURN(BuiltSystem built, BuildSystem(study, options.base_dir, options.threads));
   DemSystem& system = *built.system;
@@ -151,9 +158,7 @@ absl::StatusOr<RunRecord> RunStudy(const proto::Study& study, const RunOptions& 
 
   RunRecord record;
   record.info = built.info;
-  record.time_series.names = {"kinetic_energy_j", "potential_energy_j", "elastic_energy_j",
-                              "center_of_mass_x_m", "center_of_mass_y_m", "center_of_mass_z_m",
-                              "contact_count", "max_speed_m_per_s"};
+  record.time_series.names = RunTimeSeriesNames();
   RunnerState runner;
   const std::string config_text = ConfigText(study);
 

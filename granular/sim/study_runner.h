@@ -33,6 +33,10 @@ struct TimeSeries {
   std::vector<std::vector<double>> samples;  // samples[k][name index]
 };
 
+// The runner's time-series columns, in the order of every sample (analyses index them by
+// position: 0 is the kinetic energy, 3-5 the centre of mass, 6 the contact count).
+const std::vector<std::string>& RunTimeSeriesNames();
+
 struct RunRecord {
   BuildInfo info;
   std::vector<Snapshot> frames;  // the last one is the final state

@@ -136,6 +136,7 @@ cc_binary(
         "//granular/common:status_macros",
         "//granular/io:atomic_file",
         "//granular/io:hdf5_reader",
+        "//studies/common:run_file",
         "//granular/io:hdf5_writer",
         "//granular/io:xdmf_sidecar",
         "//granular/sim:study_config",

@@ -13,7 +13,6 @@
 
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
-#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "granular/common/status_macros.h"
 #include "granular/io/atomic_file.h"
@@ -22,6 +21,7 @@
 #include "granular/io/xdmf_sidecar.h"
 #include "granular/sim/study_config.h"
 #include "studies/ch3_rotating_drum/drum_observables.h"
+#include "studies/common/run_file.h"
 
 ABSL_FLAG(std::string, run, "", "Run file (.h5) written by //studies/ch3_rotating_drum:rotating_drum.");
 ABSL_FLAG(std::string, config, "", "Study config to take the analysis parameters from; default: "
@@ -48,27 +48,7 @@ absl::Status Reanalyse() {
   } else {
     ASSIGN_OR_RETURN(study, LoadStudy(absl::GetFlag(FLAGS_config)));
   }
-  RunRecord record;
-  auto extra = [&](const std::string& key) -> absl::StatusOr<double> {
-    const auto it = reader.metadata().extra.find(key);
-    double value = 0.0;
-    if (it == reader.metadata().extra.end() || !absl::SimpleAtod(it->second, &value)) {
-      return absl::DataLossError(absl::StrCat(reader.path(), ": metadata lacks '", key, "'"));
-    }
-    return value;
-  };
-  ASSIGN_OR_RETURN(record.info.mean_diameter, extra("mean_diameter_m"));
-  ASSIGN_OR_RETURN(record.info.normal_stiffness, extra("normal_stiffness_n_per_m"));
-  ASSIGN_OR_RETURN(record.info.time_step, extra("time_step_s"));
-  GetStageRecords(study, reader.metadata(), record);
-  for (int i = 0; i < reader.frame_count(); ++i) {
-    ASSIGN_OR_RETURN(Snapshot frame, reader.ReadFrame(i));
-    record.frames.push_back(std::move(frame));
-  }
-  ASSIGN_OR_RETURN(record.time_series.times, reader.ReadTimeSeries("time"));
-  ASSIGN_OR_RETURN(std::vector<double> kinetic, reader.ReadTimeSeries("kinetic_energy_j"));
-  for (double value : kinetic) record.time_series.samples.push_back({value});
-  record.time_series.names = {"kinetic_energy_j"};
+  ASSIGN_OR_RETURN(const RunRecord record, ReadRunRecord(reader, study));
   ASSIGN_OR_RETURN(DrumAnalysis analysis, AnalyseDrumRun(study, record));
   for (const auto& [name, value] : analysis.scalars) {
     std::printf("  %-40s %.6g\n", name.c_str(), value);

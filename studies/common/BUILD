@@ -30,16 +30,48 @@ cc_test(
 )
 
 cc_library(
+    name = "run_file",
+    srcs = ["run_file.cc"],
+    hdrs = ["run_file.h"],
+    deps = [
+        ":version",
+        "//granular/common:status_macros",
+        "//granular/io:hdf5_reader",
+        "//granular/io:hdf5_writer",
+        "//granular/io:run_metadata",
+        "//granular/sim:study_runner",
+        "//proto:granular_cc_proto",
+        "@system_libs//:absl",
+    ],
+)
+
+cc_test(
+    name = "run_file_test",
+    size = "small",
+    srcs = ["run_file_test.cc"],
+    data = ["//tests:configs/tiny_collapse.pbtxt"],
+    deps = [
+        ":run_file",
+        "//granular/io:hdf5_reader",
+        "//granular/io:hdf5_writer",
+        "//granular/sim:study_config",
+        "//granular/sim:study_runner",
+        "//tests:restart_testing",
+        "@system_libs//:gtest_main",
+    ],
+)
+
+cc_library(
     name = "study_main",
     srcs = ["study_main.cc"],
     hdrs = ["study_main.h"],
     deps = [
         ":golden",
-        ":version",
+        ":run_file",
         "//granular/common:status_macros",
         "//granular/io:atomic_file",
         "//granular/io:directories",
-        "//granular/io:hdf5_writer",
+        "//granular/io:hdf5_reader",
         "//granular/io:xdmf_sidecar",
         "//granular/sim:study_config",
         "//granular/sim:study_override",

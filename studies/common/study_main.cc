@@ -2,6 +2,9 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <map>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "absl/flags/flag.h"
@@ -14,12 +17,12 @@
 #include "granular/common/status_macros.h"
 #include "granular/io/atomic_file.h"
 #include "granular/io/directories.h"
-#include "granular/io/hdf5_writer.h"
+#include "granular/io/hdf5_reader.h"
 #include "granular/io/xdmf_sidecar.h"
 #include "granular/sim/study_config.h"
 #include "granular/sim/study_override.h"
 #include "studies/common/golden.h"
-#include "studies/common/version.h"
+#include "studies/common/run_file.h"
 
 ABSL_FLAG(std::string, config, "", "Study config (text proto). Default: the study's ci config.");
 ABSL_FLAG(std::string, output_dir, "",
@@ -48,6 +51,11 @@ ABSL_FLAG(std::vector<std::string>, set, {},
           "overridden config.");
 ABSL_FLAG(bool, quiet, false, "No progress or summary on stderr.");
 ABSL_FLAG(bool, validate_only, false, "Validate the config and exit.");
+ABSL_FLAG(std::string, reanalyse, "",
+          "A finished run file (.h5): run this study's analysis on its frames and time series "
+          "instead of simulating, print the results (and check --golden); with --output_dir "
+          "write its tables there. Analysis settings from the run's own config unless --config "
+          "is given. The run file is not modified.");
 
 namespace granular {
 namespace {
@@ -66,37 +74,74 @@ std::string OverriddenConfigText(const std::string& config_path, const std::stri
   return absl::StrCat("# ", config_path, override_note, "\n", text);
 }
 
-absl::Status WriteRunFile(const std::string& path, const proto::Study& study,
-                          const std::string& config_text, const RunRecord& record,
-                          const std::map<std::string, double>& observables) {
-  RunMetadata metadata;
-  metadata.study_name = study.name();
-  metadata.config_text = config_text;
-  metadata.seed = study.seed();
-  metadata.project_version = kProjectVersion;
-  metadata.dimension = study.dimension();
-  // Re-analysis (drum_reanalyse) reads these back: at StrCat's six digits k_n lost 1.6e-6 of
-  // itself and moved a re-read observable in its sixth digit; %.17g gives the double back.
-  metadata.extra["time_step_s"] = absl::StrFormat("%.17g", record.info.time_step);
-  metadata.extra["normal_stiffness_n_per_m"] =
-      absl::StrFormat("%.17g", record.info.normal_stiffness);
-  metadata.extra["mean_diameter_m"] = absl::StrFormat("%.17g", record.info.mean_diameter);
-  PutStageRecords(study, record, metadata);
-  ASSIGN_OR_RETURN(RunWriter writer, RunWriter::Create(path, metadata));
-  for (const Snapshot& frame : record.frames) RETURN_IF_ERROR(writer.AppendFrame(frame));
-  const TimeSeries& series = record.time_series;
-  for (size_t k = 0; k < series.times.size(); ++k) {
-    std::vector<std::pair<std::string, double>> values;
-    for (size_t n = 0; n < series.names.size(); ++n) {
-      values.emplace_back(series.names[n], series.samples[k][n]);
+absl::StatusOr<StudyResults> ExtractResults(const StudyDefinition& definition,
+                                            const proto::Study& study, const RunRecord& record) {
+  if (definition.extract_results) return definition.extract_results(study, record);
+  StudyResults results;
+  ASSIGN_OR_RETURN(results.scalars, definition.extract(study, record));
+  return results;
+}
+
+absl::Status CheckGoldenFlag(const std::map<std::string, double>& observables) {
+  if (absl::GetFlag(FLAGS_golden).empty()) return absl::OkStatus();
+  ASSIGN_OR_RETURN(proto::GoldenSet golden, ReadGoldenFile(absl::GetFlag(FLAGS_golden)));
+  RETURN_IF_ERROR(CheckGolden(golden, observables));
+  std::printf("  golden %s: all %d quantities within tolerance\n",
+              absl::GetFlag(FLAGS_golden).c_str(), golden.values_size());
+  return absl::OkStatus();
+}
+
+// --reanalyse: the study's analysis on a finished run file, nothing simulated and the run
+// file untouched. The analysis settings are the run's own unless --config names others.
+absl::Status Reanalyse(const StudyDefinition& definition) {
+  const std::string run_path = absl::GetFlag(FLAGS_reanalyse);
+  for (const auto& [flag, given] : std::vector<std::pair<std::string, bool>>{
+           {"--set", !absl::GetFlag(FLAGS_set).empty()},
+           {"--checkpoint", !absl::GetFlag(FLAGS_checkpoint).empty()},
+           {"--restart", absl::GetFlag(FLAGS_restart)},
+           {"--write_golden", !absl::GetFlag(FLAGS_write_golden).empty()}}) {
+    if (given) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "--reanalyse takes no ", flag, ": it re-reads a finished run, it does not make one"));
     }
-    RETURN_IF_ERROR(writer.AppendTimeSeriesSample(series.times[k], values));
   }
-  RETURN_IF_ERROR(writer.WriteScalarResults(observables));
-  return writer.Finish();
+  ASSIGN_OR_RETURN(RunReader reader, RunReader::Open(run_path));
+  proto::Study study;
+  if (absl::GetFlag(FLAGS_config).empty()) {
+    ASSIGN_OR_RETURN(study, ParseStudy(reader.metadata().config_text, run_path));
+  } else {
+    ASSIGN_OR_RETURN(study, LoadStudy(absl::GetFlag(FLAGS_config)));
+  }
+  const std::string output_dir = absl::GetFlag(FLAGS_output_dir);
+  const std::string stem = RunFileStem(run_path).value_or(run_path);
+  const std::string table_stem =
+      absl::StrCat(output_dir, "/", stem.substr(stem.rfind('/') + 1));
+  if (!output_dir.empty() && table_stem == stem) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--output_dir = '", output_dir, "' is the run file's own directory: its tables would be "
+        "overwritten; give another"));
+  }
+  ASSIGN_OR_RETURN(const RunRecord record, ReadRunRecord(reader, study));
+  ASSIGN_OR_RETURN(const StudyResults results, ExtractResults(definition, study, record));
+  std::printf("study %s re-analysed from %s (seed %llu, %d frames)\n", study.name().c_str(),
+              run_path.c_str(), static_cast<unsigned long long>(reader.metadata().seed),
+              reader.frame_count());
+  for (const auto& [name, value] : results.scalars) {
+    std::printf("  %-40s %.6g\n", name.c_str(), value);
+  }
+  if (!output_dir.empty()) {
+    RETURN_IF_ERROR(MakeDirectories(output_dir));
+    for (const auto& [key, text] : results.text_files) {
+      const std::string path = absl::StrCat(table_stem, ".", key);
+      RETURN_IF_ERROR(WriteFileAtomically(path, text));
+      std::printf("  wrote %s\n", path.c_str());
+    }
+  }
+  return CheckGoldenFlag(results.scalars);
 }
 
 absl::Status Run(const StudyDefinition& definition) {
+  if (!absl::GetFlag(FLAGS_reanalyse).empty()) return Reanalyse(definition);
   const std::string config_path =
       absl::GetFlag(FLAGS_config).empty() ? definition.default_config : absl::GetFlag(FLAGS_config);
   const std::vector<std::string> overrides = absl::GetFlag(FLAGS_set);
@@ -134,12 +179,7 @@ absl::Status Run(const StudyDefinition& definition) {
   options.restart = absl::GetFlag(FLAGS_restart);
   options.quiet = absl::GetFlag(FLAGS_quiet);
   ASSIGN_OR_RETURN(RunRecord record, RunStudy(study, options));
-  StudyResults results;
-  if (definition.extract_results) {
-    ASSIGN_OR_RETURN(results, definition.extract_results(study, record));
-  } else {
-    ASSIGN_OR_RETURN(results.scalars, definition.extract(study, record));
-  }
+  ASSIGN_OR_RETURN(const StudyResults results, ExtractResults(definition, study, record));
   const std::map<std::string, double>& observables = results.scalars;
 
   const std::string run_path = absl::StrCat(output_dir, "/", study.output().path());
@@ -174,13 +214,7 @@ absl::Status Run(const StudyDefinition& definition) {
     RETURN_IF_ERROR(WriteGoldenFile(absl::GetFlag(FLAGS_write_golden), golden));
     std::printf("  wrote golden %s\n", absl::GetFlag(FLAGS_write_golden).c_str());
   }
-  if (!absl::GetFlag(FLAGS_golden).empty()) {
-    ASSIGN_OR_RETURN(proto::GoldenSet golden, ReadGoldenFile(absl::GetFlag(FLAGS_golden)));
-    RETURN_IF_ERROR(CheckGolden(golden, observables));
-    std::printf("  golden %s: all %d quantities within tolerance\n",
-                absl::GetFlag(FLAGS_golden).c_str(), golden.values_size());
-  }
-  return absl::OkStatus();
+  return CheckGoldenFlag(observables);
 }
 
 }  // namespace
@@ -189,7 +223,7 @@ int StudyMain(int argc, char** argv, const StudyDefinition& definition) {
   absl::SetProgramUsageMessage(absl::StrCat(
       "Runs the ", definition.name, " study: bazel run //studies/...:", definition.name,
       " -- [--config=<file.pbtxt>] [--set=path=value,...] [--output_dir=<dir>] [--threads=N] "
-      "[--golden=<file>]"));
+      "[--golden=<file>] [--reanalyse=<run.h5>]"));
   absl::ParseCommandLine(argc, argv);
   const absl::Status status = Run(definition);
   if (!status.ok()) {
