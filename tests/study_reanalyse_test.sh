@@ -42,10 +42,12 @@ for bad in "--set=seed=2" "--restart" "--checkpoint=$out/x.ckpt"; do
   fi
   grep -q -- "--reanalyse takes no ${bad%%=*}" "$out/err.txt" || { cat "$out/err.txt" >&2; exit 1; }
 done
-if "$binary" --reanalyse="$run" --output_dir="$out/run" > /dev/null 2> "$out/err.txt"; then
-  echo "--reanalyse into the run's own directory did not fail" >&2; exit 1
-fi
-grep -q "the run file's own directory" "$out/err.txt" || { cat "$out/err.txt" >&2; exit 1; }
+for own in "$out/run" "$out/run/" "$out/run/../run"; do
+  if "$binary" --reanalyse="$run" --output_dir="$own" > /dev/null 2> "$out/err.txt"; then
+    echo "--reanalyse into the run's own directory ($own) did not fail" >&2; exit 1
+  fi
+  grep -q "the run file's own directory" "$out/err.txt" || { cat "$out/err.txt" >&2; exit 1; }
+done
 if "$binary" --reanalyse="$out/none.h5" > /dev/null 2> "$out/err.txt"; then
   echo "--reanalyse of a missing file did not fail" >&2; exit 1
 fi

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <map>
 #include <string>
 #include <utility>
@@ -115,8 +116,13 @@ absl::Status Reanalyse(const StudyDefinition& definition) {
   const std::string output_dir = absl::GetFlag(FLAGS_output_dir);
   const std::string stem = RunFileStem(run_path).value_or(run_path);
   const std::string table_stem =
-      absl::StrCat(output_dir, "/", stem.substr(stem.rfind('/') + 1));
-  if (!output_dir.empty() && table_stem == stem) {
+      absl::StrCat(output_dir, "/", std::filesystem::path(stem).filename().string());
+  // Compared as resolved paths, so "dir/", "./dir" or a symlink to it are caught too.
+  std::error_code ignored;
+  if (!output_dir.empty() &&
+      std::filesystem::weakly_canonical(output_dir, ignored) ==
+          std::filesystem::weakly_canonical(std::filesystem::path(run_path).parent_path(),
+                                            ignored)) {
     return absl::InvalidArgumentError(absl::StrCat(
         "--output_dir = '", output_dir, "' is the run file's own directory: its tables would be "
         "overwritten; give another"));
