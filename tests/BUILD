@@ -38,6 +38,7 @@ cc_library(
     deps = [
         "//granular/sim:study_runner",
         "//proto:granular_cc_proto",
+        "//tests/dem:dem_test_util",
         "@system_libs//:absl",
         "@system_libs//:gtest",
     ],

@@ -5,8 +5,11 @@
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "gtest/gtest.h"
+#include "tests/dem/dem_test_util.h"
 
 namespace granular {
+
+using dem_test::SameBits;
 
 void ExpectSameRun(const RunRecord& a, const RunRecord& b, const std::string& what) {
   ASSERT_EQ(a.frames.size(), b.frames.size()) << what;
@@ -14,22 +17,22 @@ void ExpectSameRun(const RunRecord& a, const RunRecord& b, const std::string& wh
     const Snapshot& x = a.frames[f];
     const Snapshot& y = b.frames[f];
     EXPECT_EQ(x.step, y.step) << what << ", frame " << f;
-    EXPECT_TRUE(SameBytes(x.particles.positions, y.particles.positions)) << what << ", frame " << f;
-    EXPECT_TRUE(SameBytes(x.particles.velocities, y.particles.velocities))
+    EXPECT_TRUE(SameBits(x.particles.positions, y.particles.positions)) << what << ", frame " << f;
+    EXPECT_TRUE(SameBits(x.particles.velocities, y.particles.velocities))
         << what << ", frame " << f;
-    EXPECT_TRUE(SameBytes(x.particles.angular_velocities, y.particles.angular_velocities))
+    EXPECT_TRUE(SameBits(x.particles.angular_velocities, y.particles.angular_velocities))
         << what << ", frame " << f;
-    EXPECT_TRUE(SameBytes(x.contacts.normal_forces, y.contacts.normal_forces))
+    EXPECT_TRUE(SameBits(x.contacts.normal_forces, y.contacts.normal_forces))
         << what << ", frame " << f;
-    EXPECT_TRUE(SameBytes(x.contacts.tangential_forces, y.contacts.tangential_forces))
+    EXPECT_TRUE(SameBits(x.contacts.tangential_forces, y.contacts.tangential_forces))
         << what << ", frame " << f;
   }
-  EXPECT_TRUE(SameBytes(a.time_series.times, b.time_series.times)) << what;
-  EXPECT_TRUE(SameBytes(a.stage_start_times_s, b.stage_start_times_s)) << what;
+  EXPECT_TRUE(SameBits(a.time_series.times, b.time_series.times)) << what;
+  EXPECT_TRUE(SameBits(a.stage_start_times_s, b.stage_start_times_s)) << what;
   EXPECT_EQ(a.stage_end_reasons, b.stage_end_reasons) << what;
   ASSERT_EQ(a.time_series.samples.size(), b.time_series.samples.size()) << what;
   for (size_t k = 0; k < a.time_series.samples.size(); ++k) {
-    EXPECT_TRUE(SameBytes(a.time_series.samples[k], b.time_series.samples[k]))
+    EXPECT_TRUE(SameBits(a.time_series.samples[k], b.time_series.samples[k]))
         << what << ", sample " << k;
   }
 }

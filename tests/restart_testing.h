@@ -4,20 +4,13 @@
 #define GRANULAR_TESTS_RESTART_TESTING_H_
 
 #include <cstdint>
-#include <cstring>
 #include <string>
-#include <vector>
 
 #include "absl/status/statusor.h"
 #include "granular/sim/study_runner.h"
 #include "proto/study.pb.h"
 
 namespace granular {
-
-template <typename T>
-bool SameBytes(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), sizeof(T) * a.size()) == 0;
-}
 
 // Every frame's particles and contacts, the time series and the stage records, byte for byte
 // (gtest expectations; `what` names the comparison in failures).

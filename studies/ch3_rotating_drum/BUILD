@@ -139,7 +139,6 @@ cc_binary(
         "//studies/common:run_file",
         "//granular/io:hdf5_writer",
         "//granular/io:xdmf_sidecar",
-        "//granular/sim:study_config",
         "@system_libs//:absl",
     ],
 )

@@ -19,7 +19,6 @@
 #include "granular/io/hdf5_reader.h"
 #include "granular/io/hdf5_writer.h"
 #include "granular/io/xdmf_sidecar.h"
-#include "granular/sim/study_config.h"
 #include "studies/ch3_rotating_drum/drum_observables.h"
 #include "studies/common/run_file.h"
 
@@ -42,12 +41,7 @@ absl::Status Reanalyse() {
         "--output_run = '", output_run, "': must end in .h5 and differ from --run"));
   }
   ASSIGN_OR_RETURN(RunReader reader, RunReader::Open(absl::GetFlag(FLAGS_run)));
-  proto::Study study;
-  if (absl::GetFlag(FLAGS_config).empty()) {
-    ASSIGN_OR_RETURN(study, ParseStudy(reader.metadata().config_text, absl::GetFlag(FLAGS_run)));
-  } else {
-    ASSIGN_OR_RETURN(study, LoadStudy(absl::GetFlag(FLAGS_config)));
-  }
+  ASSIGN_OR_RETURN(const proto::Study study, StudyForRun(reader, absl::GetFlag(FLAGS_config)));
   ASSIGN_OR_RETURN(const RunRecord record, ReadRunRecord(reader, study));
   ASSIGN_OR_RETURN(DrumAnalysis analysis, AnalyseDrumRun(study, record));
   for (const auto& [name, value] : analysis.scalars) {

@@ -39,6 +39,7 @@ cc_library(
         "//granular/io:hdf5_reader",
         "//granular/io:hdf5_writer",
         "//granular/io:run_metadata",
+        "//granular/sim:study_config",
         "//granular/sim:study_runner",
         "//proto:granular_cc_proto",
         "@system_libs//:absl",

@@ -10,6 +10,7 @@
 #include "granular/common/status_macros.h"
 #include "granular/io/hdf5_writer.h"
 #include "granular/io/run_metadata.h"
+#include "granular/sim/study_config.h"
 #include "studies/common/version.h"
 
 namespace granular {
@@ -42,6 +43,11 @@ absl::Status WriteRunFile(const std::string& path, const proto::Study& study,
   }
   RETURN_IF_ERROR(writer.WriteScalarResults(observables));
   return writer.Finish();
+}
+
+absl::StatusOr<proto::Study> StudyForRun(const RunReader& reader, const std::string& config_path) {
+  if (config_path.empty()) return ParseStudy(reader.metadata().config_text, reader.path());
+  return LoadStudy(config_path);
 }
 
 absl::StatusOr<RunRecord> ReadRunRecord(const RunReader& reader, const proto::Study& study) {

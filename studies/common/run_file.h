@@ -21,6 +21,10 @@ absl::Status WriteRunFile(const std::string& path, const proto::Study& study,
                           const std::string& config_text, const RunRecord& record,
                           const std::map<std::string, double>& observables);
 
+// The study a re-analysis of the run applies: the config embedded in the run file, or the one
+// at `config_path` when that is not empty (to change analysis settings after the fact).
+absl::StatusOr<proto::Study> StudyForRun(const RunReader& reader, const std::string& config_path);
+
 // The record an analysis sees: the frames, the runner's time series in its column order
 // (RunTimeSeriesNames; an error naming one the file lacks), the stage records of `study`
 // and BuildInfo's time step, normal stiffness and mean diameter (what the run file keeps of

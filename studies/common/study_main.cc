@@ -107,12 +107,7 @@ absl::Status Reanalyse(const StudyDefinition& definition) {
     }
   }
   ASSIGN_OR_RETURN(RunReader reader, RunReader::Open(run_path));
-  proto::Study study;
-  if (absl::GetFlag(FLAGS_config).empty()) {
-    ASSIGN_OR_RETURN(study, ParseStudy(reader.metadata().config_text, run_path));
-  } else {
-    ASSIGN_OR_RETURN(study, LoadStudy(absl::GetFlag(FLAGS_config)));
-  }
+  ASSIGN_OR_RETURN(const proto::Study study, StudyForRun(reader, absl::GetFlag(FLAGS_config)));
   const std::string output_dir = absl::GetFlag(FLAGS_output_dir);
   const std::string stem = RunFileStem(run_path).value_or(run_path);
   const std::string table_stem =

@@ -72,13 +72,13 @@ inline WallEntry PlaneWall(const std::string& name, const Eigen::Vector3d& point
   return wall;
 }
 
-// A closed (non-periodic) box of half-width `half` around the origin.
 // Bitwise equality of two arrays (determinism tests: "the same bits", not "close").
 template <typename T>
 bool SameBits(const std::vector<T>& a, const std::vector<T>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
 }
 
+// A closed (non-periodic) box of half-width `half` around the origin.
 inline PeriodicBox OpenBox(double half) {
   PeriodicBox box;
   box.min = Eigen::Vector3d::Constant(-half);
