@@ -3,6 +3,8 @@
 // whose last stage is lengthened continues from its last checkpoint into the same bits as a
 // fresh run of the longer config.
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "granular/sim/study_config.h"
@@ -13,14 +15,34 @@
 namespace granular {
 namespace {
 
-TEST(CheckpointRestartTest, RestartedRunIsBitIdentical) {
-  auto study = LoadStudy("tests/configs/tiny_collapse.pbtxt");
-  ASSERT_TRUE(study.ok()) << study.status();
-  const std::string checkpoint = std::string(std::getenv("TEST_TMPDIR")) + "/run.ckpt";
+// The tiny column collapse with a frame every 0.002 s (31 frames, so the spool has some).
+proto::Study FrequentFramesStudy() {
+  absl::StatusOr<proto::Study> study = LoadStudy("tests/configs/tiny_collapse.pbtxt");
+  if (!study.ok()) {
+    ADD_FAILURE() << study.status();
+    return proto::Study();
+  }
+  study->mutable_output()->set_frame_interval_s(0.002);
+  return *study;
+}
 
+RunOptions QuietOptions() {
   RunOptions options;
   options.base_dir = "tests/configs";
   options.quiet = true;
+  return options;
+}
+
+std::string TempPath(const std::string& name) {
+  return std::string(std::getenv("TEST_TMPDIR")) + "/" + name;
+}
+
+TEST(CheckpointRestartTest, RestartedRunIsBitIdentical) {
+  auto study = LoadStudy("tests/configs/tiny_collapse.pbtxt");
+  ASSERT_TRUE(study.ok()) << study.status();
+  const std::string checkpoint = TempPath("run.ckpt");
+
+  RunOptions options = QuietOptions();
   auto uninterrupted = RunStudy(*study, options);
   ASSERT_TRUE(uninterrupted.ok()) << uninterrupted.status();
 
@@ -38,17 +60,14 @@ TEST(CheckpointRestartTest, RestartedRunIsBitIdentical) {
 TEST(CheckpointRestartTest, CheckpointIntervalDoesNotChangeTheRun) {
   auto study = LoadStudy("tests/configs/tiny_collapse.pbtxt");
   ASSERT_TRUE(study.ok()) << study.status();
-  RunOptions options;
-  options.base_dir = "tests/configs";
-  options.quiet = true;
+  RunOptions options = QuietOptions();
   study->mutable_output()->set_checkpoint_interval_steps(0);
   auto without = RunStudy(*study, options);
   ASSERT_TRUE(without.ok()) << without.status();
   for (const int64_t interval : {700, 1000}) {
     SCOPED_TRACE(interval);
     study->mutable_output()->set_checkpoint_interval_steps(interval);
-    options.checkpoint_path =
-        std::string(std::getenv("TEST_TMPDIR")) + "/interval" + std::to_string(interval) + ".ckpt";
+    options.checkpoint_path = TempPath("interval" + std::to_string(interval) + ".ckpt");
     auto with = RunStudy(*study, options);
     ASSERT_TRUE(with.ok()) << with.status();
     ExpectSameRun(*with, *without, "with vs without checkpoints");
@@ -61,25 +80,81 @@ TEST(CheckpointRestartTest, ForcedRebuildCheckpointsRestartBitIdentical) {
   auto study = LoadStudy("tests/configs/tiny_collapse.pbtxt");
   ASSERT_TRUE(study.ok()) << study.status();
   study->mutable_output()->set_checkpoint_interval_steps(3);
-  RunOptions options;
-  options.base_dir = "tests/configs";
-  options.quiet = true;
+  RunOptions options = QuietOptions();
   auto uninterrupted = RunStudy(*study, options);
   ASSERT_TRUE(uninterrupted.ok()) << uninterrupted.status();
 
-  options.checkpoint_path = std::string(std::getenv("TEST_TMPDIR")) + "/forced.ckpt";
+  options.checkpoint_path = TempPath("forced.ckpt");
   auto restarted = KillAndRestart(*study, options, 6500);
   ASSERT_TRUE(restarted.ok()) << restarted.status();
   ExpectSameRun(*restarted, *uninterrupted, "restarted vs uninterrupted, interval 3");
 }
 
+// A SIGKILL can land while a frame is being appended to the spool: the restart cuts the spool
+// back to where the checkpoint says it ended, and the half-written frame is written again.
+TEST(CheckpointRestartTest, RestartDropsWhatTheKilledRunSpooledAfterItsCheckpoint) {
+  const proto::Study study = FrequentFramesStudy();
+  RunOptions options = QuietOptions();
+  auto uninterrupted = RunStudy(study, options);
+  ASSERT_TRUE(uninterrupted.ok()) << uninterrupted.status();
+
+  options.checkpoint_path = TempPath("torn.ckpt");
+  options.abort_after_step = 6500;
+  auto killed = RunStudy(study, options);
+  ASSERT_TRUE(killed.ok()) << killed.status();
+  ASSERT_TRUE(killed->aborted);
+  const std::string spool = FrameSpoolPath(options.checkpoint_path);
+  {
+    std::ofstream torn(spool, std::ios::binary | std::ios::app);
+    torn << std::string(777, '\x5a');
+  }
+  options.abort_after_step = -1;
+  options.restart = true;
+  auto restarted = RunStudy(study, options);
+  ASSERT_TRUE(restarted.ok()) << restarted.status();
+  EXPECT_EQ(restarted->frames.where(), spool);
+  ExpectSameRun(*restarted, *uninterrupted, "restarted over a torn spool vs uninterrupted");
+}
+
+// The frames live in the spool, not in the checkpoint: the checkpoint (engine state with its
+// contact histories, time series, config; here ~4 frames' worth) does not grow with the frames
+// made (it held all of them before: 4.1 GB for a lite drum, rewritten at every checkpoint).
+TEST(CheckpointRestartTest, CheckpointHoldsNoFrames) {
+  const proto::Study study = FrequentFramesStudy();
+  RunOptions options = QuietOptions();
+  options.checkpoint_path = TempPath("small.ckpt");
+  auto run = RunStudy(study, options);
+  ASSERT_TRUE(run.ok()) << run.status();
+  ASSERT_GE(run->frames.size(), 20);
+  const auto spool_bytes = std::filesystem::file_size(FrameSpoolPath(options.checkpoint_path));
+  const auto checkpoint_bytes = std::filesystem::file_size(options.checkpoint_path);
+  EXPECT_LT(checkpoint_bytes, spool_bytes / 4)
+      << checkpoint_bytes << " bytes of checkpoint; " << run->frames.size() << " frames in "
+      << spool_bytes << " bytes of spool";
+}
+
+// Spooling is where the frames are kept, nothing else: the record is the in-memory run's, and
+// a spool given without checkpoints leaves no file behind.
+TEST(CheckpointRestartTest, SpooledFramesAreTheInMemoryFrames) {
+  const proto::Study study = FrequentFramesStudy();
+  RunOptions options = QuietOptions();
+  auto in_memory = RunStudy(study, options);
+  ASSERT_TRUE(in_memory.ok()) << in_memory.status();
+  EXPECT_EQ(in_memory->frames.where(), "memory");
+
+  options.frame_spool_path = TempPath("anonymous.frames");
+  auto spooled = RunStudy(study, options);
+  ASSERT_TRUE(spooled.ok()) << spooled.status();
+  EXPECT_EQ(spooled->frames.where(), options.frame_spool_path);
+  EXPECT_FALSE(std::filesystem::exists(options.frame_spool_path));
+  ExpectSameRun(*spooled, *in_memory, "spooled vs in memory");
+}
+
 TEST(CheckpointRestartTest, RefusesCheckpointOfAnotherConfig) {
   auto study = LoadStudy("tests/configs/tiny_collapse.pbtxt");
   ASSERT_TRUE(study.ok());
-  const std::string checkpoint = std::string(std::getenv("TEST_TMPDIR")) + "/other.ckpt";
-  RunOptions options;
-  options.base_dir = "tests/configs";
-  options.quiet = true;
+  const std::string checkpoint = TempPath("other.ckpt");
+  RunOptions options = QuietOptions();
   options.checkpoint_path = checkpoint;
   // Past the first interval and the rebuild that takes its checkpoint.
   options.abort_after_step = 1500;
@@ -100,14 +175,12 @@ TEST(CheckpointRestartTest, LengthenedLastStageContinuesLikeAFreshRun) {
   const int last = long_run.stages_size() - 1;
   long_run.mutable_stages(last)->set_duration_s(1.5 * short_run->stages(last).duration_s());
 
-  RunOptions options;
-  options.base_dir = "tests/configs";
-  options.quiet = true;
+  RunOptions options = QuietOptions();
   auto fresh = RunStudy(long_run, options);
   ASSERT_TRUE(fresh.ok()) << fresh.status();
 
   // The short run ends between checkpoints, so the restart repeats the steps after its last one.
-  options.checkpoint_path = std::string(std::getenv("TEST_TMPDIR")) + "/lengthen.ckpt";
+  options.checkpoint_path = TempPath("lengthen.ckpt");
   auto finished = RunStudy(*short_run, options);
   ASSERT_TRUE(finished.ok()) << finished.status();
   ASSERT_NE(finished->steps % short_run->output().checkpoint_interval_steps(), 0);

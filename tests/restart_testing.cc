@@ -13,10 +13,18 @@ using dem_test::SameBits;
 
 void ExpectSameRun(const RunRecord& a, const RunRecord& b, const std::string& what) {
   ASSERT_EQ(a.frames.size(), b.frames.size()) << what;
-  for (size_t f = 0; f < a.frames.size(); ++f) {
-    const Snapshot& x = a.frames[f];
-    const Snapshot& y = b.frames[f];
+  for (int64_t f = 0; f < a.frames.size(); ++f) {
+    const absl::StatusOr<Snapshot> read_x = a.frames.Read(f);
+    const absl::StatusOr<Snapshot> read_y = b.frames.Read(f);
+    ASSERT_TRUE(read_x.ok()) << what << ": " << read_x.status();
+    ASSERT_TRUE(read_y.ok()) << what << ": " << read_y.status();
+    const Snapshot& x = *read_x;
+    const Snapshot& y = *read_y;
     EXPECT_EQ(x.step, y.step) << what << ", frame " << f;
+    EXPECT_EQ(a.frames.stamps()[f].step, x.step) << what << ", frame " << f;
+    EXPECT_TRUE(SameBits(std::vector<double>{a.frames.stamps()[f].time, x.time},
+                         std::vector<double>{b.frames.stamps()[f].time, y.time}))
+        << what << ", frame " << f;
     EXPECT_TRUE(SameBits(x.particles.positions, y.particles.positions)) << what << ", frame " << f;
     EXPECT_TRUE(SameBits(x.particles.velocities, y.particles.velocities))
         << what << ", frame " << f;

@@ -105,9 +105,10 @@ TEST(SteadyStopTest, SpinUpEndsAtTheFirstSteadySampleAndFramesStartThere) {
   EXPECT_TRUE(read_back.stage_start_times_s.empty());
 
   // Frames: none before the sampling stage began, the first within one frame interval of it.
-  ASSERT_GE(record->frames.size(), 2u);
-  EXPECT_GE(record->frames.front().time, sample_start - 0.5 * dt);
-  EXPECT_LT(record->frames.front().time, sample_start + study.output().frame_interval_s());
+  ASSERT_GE(record->frames.size(), 2);
+  EXPECT_GE(record->frames.stamps().front().time, sample_start - 0.5 * dt);
+  EXPECT_LT(record->frames.stamps().front().time,
+            sample_start + study.output().frame_interval_s());
 }
 
 TEST(SteadyStopTest, UnreachableToleranceRunsTheStageToItsFullDuration) {

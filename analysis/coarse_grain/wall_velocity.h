@@ -44,7 +44,25 @@ struct WallBandVelocity {
   int sample_count = 0;                   // particle samples pooled
 };
 
-// Fails on bad options or an empty snapshot list. Fixed particles are excluded.
+// The profile built one snapshot at a time, so a run's frames need not be in memory together.
+class WallBandAccumulator {
+ public:
+  // Fails on bad options.
+  static absl::StatusOr<WallBandAccumulator> Create(const WallBandOptions& options);
+  // Fails on a snapshot whose arrays disagree in length. Fixed particles are excluded.
+  absl::Status Add(const Snapshot& snapshot);
+  // Fails when no snapshot was added.
+  absl::StatusOr<std::vector<WallBandVelocity>> Finish() const;
+
+ private:
+  WallBandOptions options_;
+  std::vector<double> sum_, snapshot_mean_sum_, snapshot_mean_squares_;
+  std::vector<int> samples_, snapshots_with_samples_;
+  int snapshot_count_ = 0;
+};
+
+// All snapshots at once (WallBandAccumulator over them). Fails on bad options or an empty
+// snapshot list. Fixed particles are excluded.
 absl::StatusOr<std::vector<WallBandVelocity>> NearWallVelocityProfile(
     const std::vector<Snapshot>& snapshots, const WallBandOptions& options);
 

@@ -137,12 +137,26 @@ const std::string& RunReader::path() const { return impl_->path; }
 const RunMetadata& RunReader::metadata() const { return impl_->metadata; }
 int RunReader::frame_count() const { return impl_->frame_count; }
 
+absl::Status RunReader::CheckFrameIndex(int index) const {
+  if (index >= 0 && index < impl_->frame_count) return absl::OkStatus();
+  return absl::OutOfRangeError(absl::StrCat(impl_->path, ": frame ", index,
+                                            " does not exist (the file has ", impl_->frame_count,
+                                            " frames)"));
+}
+
+absl::StatusOr<FrameStamp> RunReader::ReadFrameStamp(int index) const {
+  RETURN_IF_ERROR(CheckFrameIndex(index));
+  const std::string frame = layout::FramePath(index);
+  FrameStamp stamp;
+  ASSIGN_OR_RETURN(stamp.step,
+                   ReadScalarAttribute<int64_t>(impl_->file, frame, layout::kStepAttribute));
+  ASSIGN_OR_RETURN(stamp.time,
+                   ReadScalarAttribute<double>(impl_->file, frame, layout::kTimeAttribute));
+  return stamp;
+}
+
 absl::StatusOr<Snapshot> RunReader::ReadFrame(int index) const {
-  if (index < 0 || index >= impl_->frame_count) {
-    return absl::OutOfRangeError(absl::StrCat(impl_->path, ": frame ", index,
-                                              " does not exist (the file has ", impl_->frame_count,
-                                              " frames)"));
-  }
+  RETURN_IF_ERROR(CheckFrameIndex(index));
   const H5::H5File& file = impl_->file;
   const std::string frame = layout::FramePath(index);
   Snapshot s;

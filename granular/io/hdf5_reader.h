@@ -44,6 +44,8 @@ class RunReader {
 
   // Frame `index`, exactly as written (bit-identical doubles).
   absl::StatusOr<Snapshot> ReadFrame(int index) const;
+  // Frame `index`'s step and time only (two attributes, none of its arrays).
+  absl::StatusOr<FrameStamp> ReadFrameStamp(int index) const;
 
   // The samples of /time_series/<name>, one per AppendTimeSeriesSample(); "time" gives the
   // sample times [s].
@@ -58,6 +60,7 @@ class RunReader {
  private:
   struct Impl;
   explicit RunReader(std::unique_ptr<Impl> impl);
+  absl::Status CheckFrameIndex(int index) const;
 
   std::unique_ptr<Impl> impl_;
 };

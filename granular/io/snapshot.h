@@ -60,6 +60,12 @@ struct Snapshot {
   ContactFrame contacts;
 };
 
+// Which step and time a frame holds: enough to choose frames without reading them.
+struct FrameStamp {
+  int64_t step = 0;
+  double time = 0.0;  // [s]
+};
+
 }  // namespace granular
 
 #endif  // GRANULAR_IO_SNAPSHOT_H_

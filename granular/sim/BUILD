@@ -160,6 +160,28 @@ cc_library(
 )
 
 cc_library(
+    name = "frame_store",
+    srcs = ["frame_store.cc"],
+    hdrs = ["frame_store.h"],
+    deps = [
+        ":checkpoint",
+        "//granular/common:status_macros",
+        "//granular/io:snapshot",
+        "@system_libs//:absl",
+    ],
+)
+
+cc_test(
+    name = "frame_store_test",
+    size = "small",
+    srcs = ["frame_store_test.cc"],
+    deps = [
+        ":frame_store",
+        "@system_libs//:gtest_main",
+    ],
+)
+
+cc_library(
     name = "restart_config",
     srcs = ["restart_config.cc"],
     hdrs = ["restart_config.h"],
@@ -189,6 +211,7 @@ cc_library(
     deps = [
         ":build_system",
         ":checkpoint",
+        ":frame_store",
         ":proto_vector",
         ":restart_config",
         ":steady_window",

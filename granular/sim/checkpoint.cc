@@ -10,8 +10,8 @@ namespace granular {
 namespace {
 
 // Version 2 appended the membranes' bond shear springs; version 3 the runner's stage start times
-// and end reasons.
-constexpr char kMagic[8] = {'G', 'R', 'N', 'C', 'K', 'P', 'T', '3'};
+// and end reasons; version 4 replaced the frames by where their spool ends (FrameStore).
+constexpr char kMagic[8] = {'G', 'R', 'N', 'C', 'K', 'P', 'T', '4'};
 
 void PutRecordLists(const std::vector<std::vector<LevelSetContactRecord>>& lists,
                     ByteWriter& out) {

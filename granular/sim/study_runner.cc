@@ -122,6 +122,10 @@ void GetStageRecords(const proto::Study& study, const RunMetadata& metadata, Run
   }
 }
 
+std::string FrameSpoolPath(const std::string& checkpoint_path) {
+  return absl::StrCat(checkpoint_path, ".frames");
+}
+
 const std::vector<std::string>& RunTimeSeriesNames() {
   static const std::vector<std::string>* const names = new std::vector<std::string>{
       "kinetic_energy_j",   "potential_energy_j", "elastic_energy_j", "center_of_mass_x_m",
@@ -174,12 +178,16 @@ absl::StatusOr<RunRecord> RunStudy(const proto::Study& study, const RunOptions& 
     ASSIGN_OR_RETURN(const CheckpointFile checkpoint, ReadCheckpointFile(options.checkpoint_path));
     ByteReader in(checkpoint.payload);
     SystemState state;
-    uint64_t frame_count = 0;
-    bool ok = GetSystemState(in, state) && in.Get(runner.stage) &&
-              in.Get(runner.stage_start_step) && in.Get(frame_count);
-    for (uint64_t f = 0; ok && f < frame_count; ++f) {
-      record.frames.emplace_back();
-      ok = GetSnapshot(in, record.frames.back());
+    bool ok = GetSystemState(in, state) && in.Get(runner.stage) && in.Get(runner.stage_start_step);
+    if (ok) {
+      absl::StatusOr<FrameStore> frames =
+          FrameStore::ResumeSpool(in, FrameSpoolPath(options.checkpoint_path));
+      if (!frames.ok()) {
+        return absl::Status(frames.status().code(),
+                            absl::StrCat("checkpoint '", options.checkpoint_path,
+                                         "': ", frames.status().message()));
+      }
+      record.frames = *std::move(frames);
     }
     uint64_t sample_count = 0;
     ok = ok && in.GetVector(record.time_series.times) && in.Get(sample_count);
@@ -220,6 +228,12 @@ absl::StatusOr<RunRecord> RunStudy(const proto::Study& study, const RunOptions& 
       }
     }
   } else {
+    if (write_checkpoints) {
+      ASSIGN_OR_RETURN(record.frames,
+                       FrameStore::CreateSpool(FrameSpoolPath(options.checkpoint_path), false));
+    } else if (!options.frame_spool_path.empty()) {
+      ASSIGN_OR_RETURN(record.frames, FrameStore::CreateSpool(options.frame_spool_path, true));
+    }
     system.Initialize();
     start_stage(0);
     record.stage_start_times_s.push_back(system.time());
@@ -238,8 +252,7 @@ absl::StatusOr<RunRecord> RunStudy(const proto::Study& study, const RunOptions& 
     PutSystemState(system.Save(), out);
     out.Put(runner.stage);
     out.Put(runner.stage_start_step);
-    out.Put<uint64_t>(record.frames.size());
-    for (const Snapshot& frame : record.frames) PutSnapshot(frame, out);
+    RETURN_IF_ERROR(record.frames.PutCheckpoint(out));
     out.PutVector(record.time_series.times);
     out.Put<uint64_t>(record.time_series.samples.size());
     for (const auto& sample : record.time_series.samples) out.PutVector(sample);
@@ -333,7 +346,7 @@ absl::StatusOr<RunRecord> RunStudy(const proto::Study& study, const RunOptions& 
       // Half a step of slack so a start time on a frame step is kept despite rounding.
       if (frame_every > 0 && step % frame_every == 0 && frames_on &&
           system.time() >= study.output().frames_start_time_s() - 0.5 * dt) {
-        record.frames.push_back(system.MakeSnapshot(with_contacts));
+        RETURN_IF_ERROR(record.frames.Append(system.MakeSnapshot(with_contacts)));
       }
       if (stage_done) record.stage_end_reasons.back() = end_reason;
       if (stage_done && runner.stage + 1 < study.stages_size()) {
@@ -378,8 +391,8 @@ absl::StatusOr<RunRecord> RunStudy(const proto::Study& study, const RunOptions& 
       }
     }
   }
-  if (record.frames.empty() || record.frames.back().step != system.step_count()) {
-    record.frames.push_back(system.MakeSnapshot(with_contacts));
+  if (record.frames.empty() || record.frames.stamps().back().step != system.step_count()) {
+    RETURN_IF_ERROR(record.frames.Append(system.MakeSnapshot(with_contacts)));
   }
   record.steps = system.step_count();
   record.wall_seconds = std::chrono::duration<double>(Clock::now() - started).count();

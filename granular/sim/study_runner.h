@@ -12,6 +12,7 @@
 #include "granular/io/run_metadata.h"
 #include "granular/io/snapshot.h"
 #include "granular/sim/build_system.h"
+#include "granular/sim/frame_store.h"
 #include "proto/study.pb.h"
 
 namespace granular {
@@ -20,6 +21,10 @@ struct RunOptions {
   std::string base_dir = ".";      // resolves relative data-file paths
   int threads = 0;                 // overrides integrator.threads when > 0
   std::string checkpoint_path;     // empty = no checkpoints
+  // Where the frames go. With checkpoints: always the spool `<checkpoint_path>.frames`, kept
+  // beside the checkpoint (a restart needs it). Without: this path when set, as an anonymous
+  // spool (unlinked at once, gone with the record), else memory. FrameSpoolPath() says which.
+  std::string frame_spool_path;
   bool restart = false;            // continue from checkpoint_path
   // Progress on stderr: a live line on a terminal, else one summary line at the end.
   bool quiet = false;
@@ -39,7 +44,7 @@ const std::vector<std::string>& RunTimeSeriesNames();
 
 struct RunRecord {
   BuildInfo info;
-  std::vector<Snapshot> frames;  // the last one is the final state
+  FrameStore frames;  // the last one is the final state
   TimeSeries time_series;
   int64_t steps = 0;
   int64_t particle_steps = 0;
@@ -68,6 +73,9 @@ void PutStageRecords(const proto::Study& study, const RunRecord& record, RunMeta
 // the study's order, up to the first it lacks (a run file written before stages were recorded
 // yields none).
 void GetStageRecords(const proto::Study& study, const RunMetadata& metadata, RunRecord& record);
+
+// The spool a run with `checkpoint_path` keeps its frames in.
+std::string FrameSpoolPath(const std::string& checkpoint_path);
 
 absl::StatusOr<RunRecord> RunStudy(const proto::Study& study, const RunOptions& options);
 

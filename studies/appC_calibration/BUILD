@@ -36,6 +36,7 @@ cc_binary(
     srcs = ["column_collapse_main.cc"],
     data = glob(["configs/*.pbtxt"]),
     deps = [
+        "//granular/common:status_macros",
         ":column_collapse_observables",
         "//studies/common:study_main",
     ],

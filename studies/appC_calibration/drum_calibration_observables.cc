@@ -74,16 +74,17 @@ absl::StatusOr<DrumCalibration> AnalyseDrumCalibration(const proto::Study& study
   }
   s["camera_image_pixels"] = camera.width_px;
 
-  std::vector<Snapshot> frames;
-  for (const Snapshot& frame : record.frames)
-    if (frame.time >= sample_start - 0.5 * record.info.time_step) frames.push_back(frame);
-  if (frames.size() < 2) {
+  // Frames are read one at a time, twice: the velocity bands need θ_d from all of them.
+  const FrameStore& frames = record.frames;
+  const int64_t first_frame = frames.FirstAtOrAfter(sample_start - 0.5 * record.info.time_step);
+  const int64_t frame_count = frames.size() - first_frame;
+  if (frame_count < 2) {
     return absl::FailedPreconditionError(
-        absl::StrCat("drum calibration: ", frames.size(), " frames in the sampling window"));
+        absl::StrCat("drum calibration: ", frame_count, " frames in the sampling window"));
   }
   analysis::Table angles({"time_s", "theta_d_deg", "columns_used"});
   double sum = 0.0, sum_squares = 0.0;
-  for (const Snapshot& frame : frames) {
+  RETURN_IF_ERROR(frames.ForEachFrom(first_frame, [&](const Snapshot& frame) -> absl::Status {
     absl::StatusOr<analysis::SurfaceAngle> angle = analysis::DynamicReposeAngle(frame, camera);
     if (!angle.ok()) return angle.status();
     // Signed image angle: positive when the surface rises towards +column (the lifted side).
@@ -91,8 +92,9 @@ absl::StatusOr<DrumCalibration> AnalyseDrumCalibration(const proto::Study& study
     angles.AddRow({frame.time, value, static_cast<double>(angle->columns_used)});
     sum += value;
     sum_squares += value * value;
-  }
-  const double n = static_cast<double>(frames.size());
+    return absl::OkStatus();
+  }));
+  const double n = static_cast<double>(frame_count);
   const double theta_d = sum / n;
   s["theta_d_deg"] = std::abs(theta_d);
   s["theta_d_sd_deg"] = std::sqrt(std::max(0.0, (sum_squares - n * theta_d * theta_d) / (n - 1)));
@@ -105,8 +107,12 @@ absl::StatusOr<DrumCalibration> AnalyseDrumCalibration(const proto::Study& study
   if (!frame.ok()) return frame.status();
   analysis::WallBandOptions bands = analysis::DefaultWallBands(
       *frame, front_point, front_normal, d, kBandDepthInDiameters * d);
-  absl::StatusOr<std::vector<analysis::WallBandVelocity>> profile =
-      analysis::NearWallVelocityProfile(frames, bands);
+  absl::StatusOr<analysis::WallBandAccumulator> accumulator =
+      analysis::WallBandAccumulator::Create(bands);
+  if (!accumulator.ok()) return accumulator.status();
+  RETURN_IF_ERROR(frames.ForEachFrom(
+      first_frame, [&](const Snapshot& snapshot) { return accumulator->Add(snapshot); }));
+  const absl::StatusOr<std::vector<analysis::WallBandVelocity>> profile = accumulator->Finish();
   if (!profile.ok()) return profile.status();
   analysis::Table table({"z_over_d", "v_yw_m_per_s", "v_yw_temporal_sd_m_per_s", "samples"});
   analysis::DepthProfile speed;

@@ -113,7 +113,7 @@ void AddSteadyCreepLayer(const std::vector<WidthAverage>& local_deformation, dou
   }
 }
 
-absl::Status AddWholeSurface(const std::vector<const Snapshot*>& frames,
+absl::Status AddWholeSurface(const FrameStore& frames, int64_t first_frame,
                              analysis::DrumSurfaceOptions options, double drum_radius,
                              double angle_deg, double height_at_axis, double d,
                              DrumAnalysis* out) {
@@ -121,9 +121,9 @@ absl::Status AddWholeSurface(const std::vector<const Snapshot*>& frames,
   const double end_start = kSurfaceEndStart * drum_radius;
   std::vector<double> plus_end, minus_end;  // [deg], rise towards +horizontal
   std::map<double, std::pair<double, int>> column_sums;  // h -> (Σ height, frames)
-  for (const Snapshot* frame : frames) {
+  RETURN_IF_ERROR(frames.ForEachFrom(first_frame, [&](const Snapshot& frame) -> absl::Status {
     absl::StatusOr<analysis::DrumSurfaceColumns> columns =
-        analysis::SurfaceColumns(*frame, options);
+        analysis::SurfaceColumns(frame, options);
     if (!columns.ok()) return columns.status();
     for (size_t c = 0; c < columns->horizontal_position.size(); ++c) {
       std::pair<double, int>& sum = column_sums[columns->horizontal_position[c]];
@@ -136,7 +136,8 @@ absl::Status AddWholeSurface(const std::vector<const Snapshot*>& frames,
         analysis::FitSurfaceLine(*columns, -options.half_span, -end_start);
     if (plus.ok()) plus_end.push_back(plus->angle / kDegreesToRadians);
     if (minus.ok()) minus_end.push_back(minus->angle / kDegreesToRadians);
-  }
+    return absl::OkStatus();
+  }));
   analysis::Table profile({"h_over_d", "surface_height_over_d", "departure_from_central_line_over_d",
                            "frames"});
   const double slope = std::tan(angle_deg * kDegreesToRadians);
@@ -248,30 +249,24 @@ absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const Run
   s["froude_number"] = omega * omega * drum_radius / g;
   s["drum_diameter_diameters"] = 2.0 * drum_radius / d;
 
-  // 1. Sampling frames.
-  std::vector<const Snapshot*> frames;
-  for (const Snapshot& frame : record.frames)
-    if (frame.time >= sample_start - 0.5 * record.info.time_step) frames.push_back(&frame);
-  if (frames.size() < 4) {
+  // 1. Sampling frames: read one at a time (a paper-scale run's do not fit in memory), over
+  // several passes, since frame F needs the mean surface of all of them.
+  const FrameStore& store = record.frames;
+  const int64_t first_frame = store.FirstAtOrAfter(sample_start - 0.5 * record.info.time_step);
+  const int64_t frame_count = store.size() - first_frame;
+  if (frame_count < 4) {
     return absl::FailedPreconditionError(absl::StrCat(
-        "drum analysis: ", frames.size(), " frames at t >= ", sample_start,
+        "drum analysis: ", frame_count, " frames at t >= ", sample_start,
         " s; need >= 4 (set output.frame_interval_s and output.frames_start_stage or ",
         "frames_start_time_s)"));
   }
-  s["sample_frames"] = static_cast<double>(frames.size());
-  s["sample_window_s"] = frames.back()->time - frames.front()->time;
+  s["sample_frames"] = static_cast<double>(frame_count);
+  s["sample_window_s"] = store.stamps().back().time - store.stamps()[first_frame].time;
   int free_count = 0, fixed_count = 0;
-  for (uint8_t fixed : frames.back()->particles.is_fixed) (fixed ? fixed_count : free_count)++;
   // Largest elastic-equivalent overlap |f_n|/k_n over the window, in mean radii: how far the
   // softened scales are from the rigid limit during the flow (damping included in f_n, so this
   // bounds the overlap from above for a closing contact).
   double max_overlap = 0.0;
-  for (const Snapshot* frame : frames)
-    for (const Eigen::Vector3d& f : frame->contacts.normal_forces)
-      max_overlap = std::max(max_overlap, f.norm() / record.info.normal_stiffness);
-  s["max_overlap_in_window_over_mean_radius"] = max_overlap / (0.5 * d);
-  s["free_particles"] = free_count;
-  s["glued_particles"] = fixed_count;
 
   // 2. Surface per frame.
   analysis::DrumSurfaceOptions surface_options;
@@ -285,27 +280,36 @@ absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const Run
   std::vector<double> angles, heights;
   analysis::Table surface_table({"time_s", "surface_angle_deg", "surface_height_at_axis_m"});
   Eigen::Vector3d horizontal = Eigen::Vector3d::Zero(), up = Eigen::Vector3d::Zero();
-  for (const Snapshot* frame : frames) {
+  RETURN_IF_ERROR(store.ForEachFrom(first_frame, [&](const Snapshot& frame) -> absl::Status {
+    free_count = fixed_count = 0;
+    for (uint8_t fixed : frame.particles.is_fixed) (fixed ? fixed_count : free_count)++;
+    for (const Eigen::Vector3d& f : frame.contacts.normal_forces)
+      max_overlap = std::max(max_overlap, f.norm() / record.info.normal_stiffness);
     absl::StatusOr<analysis::DrumSurface> surface =
-        analysis::DrumSurfaceLine(*frame, surface_options);
+        analysis::DrumSurfaceLine(frame, surface_options);
     if (!surface.ok()) {
       return absl::Status(surface.status().code(),
-                          absl::StrCat("drum analysis at t = ", frame->time, " s: ",
+                          absl::StrCat("drum analysis at t = ", frame.time, " s: ",
                                        surface.status().message()));
     }
     angles.push_back(surface->angle / kDegreesToRadians);
     heights.push_back(surface->height_at_axis);
     horizontal = surface->horizontal_W;
     up = surface->up_W;
-    surface_table.AddRow({frame->time, angles.back(), heights.back()});
-  }
+    surface_table.AddRow({frame.time, angles.back(), heights.back()});
+    return absl::OkStatus();
+  }));
+  // The particle counts are the last frame's.
+  s["max_overlap_in_window_over_mean_radius"] = max_overlap / (0.5 * d);
+  s["free_particles"] = free_count;
+  s["glued_particles"] = fixed_count;
   out.tables["surface.csv"] = surface_table.ToCsv();
   const size_t half = angles.size() / 2;
   const double angle_deg = Mean(angles, 0, angles.size());
   s["surface_angle_deg"] = angle_deg;
   s["surface_angle_sd_deg"] = StandardDeviation(angles);
   s["surface_height_at_axis_diameters"] = Mean(heights, 0, heights.size()) / d;
-  if (const absl::Status status = AddWholeSurface(frames, surface_options, drum_radius, angle_deg,
+  if (const absl::Status status = AddWholeSurface(store, first_frame, surface_options, drum_radius, angle_deg,
                                                   Mean(heights, 0, heights.size()), d, &out);
       !status.ok()) {
     return status;
@@ -357,10 +361,8 @@ absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const Run
   absl::StatusOr<analysis::CoarseGrainAccumulator> accumulator =
       analysis::CoarseGrainAccumulator::Create(grid, options);
   if (!accumulator.ok()) return accumulator.status();
-  for (const Snapshot* snapshot : frames) {
-    const absl::Status status = accumulator->Add(*snapshot);
-    if (!status.ok()) return status;
-  }
+  RETURN_IF_ERROR(store.ForEachFrom(
+      first_frame, [&](const Snapshot& snapshot) { return accumulator->Add(snapshot); }));
   absl::StatusOr<analysis::CoarseGrainedFields> fields = accumulator->Finish();
   if (!fields.ok()) return fields.status();
 
@@ -405,7 +407,6 @@ absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const Run
       average([](const BoxFields& b) { return b.force_anisotropy; });
   // Contacts per box and frame: with the anisotropies, what sets the per-frame scatter of the
   // major axes that the δθ rule carries.
-  const int frame_count = static_cast<int>(frames.size());
   const std::vector<WidthAverage> contacts_per_frame =
       average([&](const BoxFields& b) -> std::optional<double> {
         if (!b.fabric.has_value()) return std::nullopt;

@@ -133,8 +133,9 @@ inline constexpr SteadyCreepKeys kSteadyCreepFromZ2 = {
 // surface_angle_upper_end_deg / _lower_end_deg (the upper end is the one the central line of
 // angle `angle_deg` rises towards) and surface_s_shape_deg to out->scalars when both ends were
 // fitted, and the time-averaged columns with their departure from the central line (angle_deg,
-// `height_at_axis` [m]) as out->tables["surface_profile.csv"]. Fails on bad options.
-absl::Status AddWholeSurface(const std::vector<const Snapshot*>& frames,
+// `height_at_axis` [m]) as out->tables["surface_profile.csv"], over frames first_frame on.
+// Fails on bad options.
+absl::Status AddWholeSurface(const FrameStore& frames, int64_t first_frame,
                              analysis::DrumSurfaceOptions options, double drum_radius,
                              double angle_deg, double height_at_axis, double d,
                              DrumAnalysis* out);

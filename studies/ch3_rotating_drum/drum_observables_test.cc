@@ -130,8 +130,10 @@ TEST(DrumObservablesTest, WholeSurfaceReadsEndAnglesAndTheSShape) {
   options.half_span = knee;
   options.drum_width = 4 * d;
   DrumAnalysis out;
-  const std::vector<const Snapshot*> frames = {&bed, &bed};
-  ASSERT_TRUE(AddWholeSurface(frames, options, radius, 30.0, 0.0, d, &out).ok());
+  FrameStore frames;
+  ASSERT_TRUE(frames.Append(bed).ok());
+  ASSERT_TRUE(frames.Append(bed).ok());
+  ASSERT_TRUE(AddWholeSurface(frames, 0, options, radius, 30.0, 0.0, d, &out).ok());
   // Exact up to round-off (1e-9°).
   EXPECT_NEAR(out.scalars.at("surface_angle_upper_end_deg"), 12.0, 1e-9);
   EXPECT_NEAR(out.scalars.at("surface_angle_lower_end_deg"), 20.0, 1e-9);
@@ -147,8 +149,10 @@ TEST(DrumObservablesTest, WholeSurfaceReadsEndAnglesAndTheSShape) {
   Snapshot mirrored = bed;
   for (Eigen::Vector3d& x : mirrored.particles.positions) x.y() = -x.y();
   DrumAnalysis mirrored_out;
+  FrameStore mirrored_frames;
+  ASSERT_TRUE(mirrored_frames.Append(mirrored).ok());
   ASSERT_TRUE(
-      AddWholeSurface({&mirrored}, options, radius, -30.0, 0.0, d, &mirrored_out).ok());
+      AddWholeSurface(mirrored_frames, 0, options, radius, -30.0, 0.0, d, &mirrored_out).ok());
   EXPECT_NEAR(mirrored_out.scalars.at("surface_angle_upper_end_deg"), -12.0, 1e-9);
   EXPECT_NEAR(mirrored_out.scalars.at("surface_angle_lower_end_deg"), -20.0, 1e-9);
   EXPECT_NEAR(mirrored_out.scalars.at("surface_s_shape_deg"), 14.0, 1e-9);

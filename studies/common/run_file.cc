@@ -32,7 +32,8 @@ absl::Status WriteRunFile(const std::string& path, const proto::Study& study,
   metadata.extra["mean_diameter_m"] = absl::StrFormat("%.17g", record.info.mean_diameter);
   PutStageRecords(study, record, metadata);
   ASSIGN_OR_RETURN(RunWriter writer, RunWriter::Create(path, metadata));
-  for (const Snapshot& frame : record.frames) RETURN_IF_ERROR(writer.AppendFrame(frame));
+  RETURN_IF_ERROR(record.frames.ForEachFrom(
+      0, [&](const Snapshot& frame) { return writer.AppendFrame(frame); }));
   const TimeSeries& series = record.time_series;
   for (size_t k = 0; k < series.times.size(); ++k) {
     std::vector<std::pair<std::string, double>> values;
@@ -64,10 +65,14 @@ absl::StatusOr<RunRecord> ReadRunRecord(const RunReader& reader, const proto::St
   ASSIGN_OR_RETURN(record.info.normal_stiffness, extra("normal_stiffness_n_per_m"));
   ASSIGN_OR_RETURN(record.info.time_step, extra("time_step_s"));
   GetStageRecords(study, reader.metadata(), record);
+  std::vector<FrameStamp> stamps;
   for (int i = 0; i < reader.frame_count(); ++i) {
-    ASSIGN_OR_RETURN(Snapshot frame, reader.ReadFrame(i));
-    record.frames.push_back(std::move(frame));
+    ASSIGN_OR_RETURN(const FrameStamp stamp, reader.ReadFrameStamp(i));
+    stamps.push_back(stamp);
   }
+  record.frames = FrameStore::FromLoader(std::move(stamps), [&reader](int64_t index) {
+    return reader.ReadFrame(static_cast<int>(index));
+  });
   ASSIGN_OR_RETURN(record.time_series.times, reader.ReadTimeSeries("time"));
   // In the runner's column order, which analyses index by position (the file lists names sorted).
   record.time_series.names = RunTimeSeriesNames();

@@ -28,7 +28,9 @@ absl::StatusOr<proto::Study> StudyForRun(const RunReader& reader, const std::str
 // The record an analysis sees: the frames, the runner's time series in its column order
 // (RunTimeSeriesNames; an error naming one the file lacks), the stage records of `study`
 // and BuildInfo's time step, normal stiffness and mean diameter (what the run file keeps of
-// it). Step counts and timings are not in a run file and stay zero.
+// it). Step counts and timings are not in a run file and stay zero. The frames are read from
+// `reader` as the analysis visits them (a paper-scale run's do not fit in memory), so `reader`
+// must outlive the record.
 absl::StatusOr<RunRecord> ReadRunRecord(const RunReader& reader, const proto::Study& study);
 
 }  // namespace granular

@@ -33,7 +33,8 @@ ABSL_FLAG(int, threads, 0, "OpenMP threads (0 = config or machine default). Outp
                            "depend on it.");
 ABSL_FLAG(std::string, checkpoint, "",
           "Checkpoint file, written every output.checkpoint_interval_steps steps (on the first "
-          "neighbour rebuild after each interval; the trajectory does not depend on either).");
+          "neighbour rebuild after each interval; the trajectory does not depend on either). "
+          "The frames are spooled beside it to <checkpoint>.frames, which --restart needs too.");
 ABSL_FLAG(bool, restart, false,
           "Continue from --checkpoint. The config (with its --set) must be the one the "
           "checkpoint was written for, except output.path and the duration_s of stages the "
@@ -179,11 +180,14 @@ absl::Status Run(const StudyDefinition& definition) {
   options.checkpoint_path = absl::GetFlag(FLAGS_checkpoint);
   options.restart = absl::GetFlag(FLAGS_restart);
   options.quiet = absl::GetFlag(FLAGS_quiet);
+  const std::string run_path = absl::StrCat(output_dir, "/", study.output().path());
+  // Frames go to disk as they are made, so memory does not grow with them (an unlinked file:
+  // nothing is left behind, whatever happens to the run).
+  options.frame_spool_path = absl::StrCat(run_path, ".frames.spool");
   ASSIGN_OR_RETURN(RunRecord record, RunStudy(study, options));
   ASSIGN_OR_RETURN(const StudyResults results, ExtractResults(definition, study, record));
   const std::map<std::string, double>& observables = results.scalars;
 
-  const std::string run_path = absl::StrCat(output_dir, "/", study.output().path());
   RETURN_IF_ERROR(WriteRunFile(run_path, study, config_text, record, observables));
   std::vector<std::string> table_paths;
   const std::string stem = RunFileStem(run_path).value_or(run_path);

@@ -94,6 +94,7 @@ cc_library(
     srcs = ["extractors.cc"],
     hdrs = ["extractors.h"],
     deps = [
+        "//granular/common:status_macros",
         ":drum_front_observables",
         ":slab_profile_observables",
         "//granular/sim:study_runner",
@@ -129,6 +130,7 @@ cc_library(
     srcs = ["simulator.cc"],
     hdrs = ["simulator.h"],
     deps = [
+        "//granular/common:status_macros",
         ":effects",
         ":extractors",
         "//granular/io:atomic_file",

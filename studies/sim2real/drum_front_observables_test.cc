@@ -65,7 +65,7 @@ RunRecord FlowingBed() {
   record.info.time_step = 1e-5;
   for (double t : {1.0, 1.02, 1.04}) {
     frame.time = t;
-    record.frames.push_back(frame);
+    EXPECT_TRUE(record.frames.Append(frame).ok());
   }
   return record;
 }

@@ -2,6 +2,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "granular/common/status_macros.h"
 #include "studies/appC_calibration/column_collapse_observables.h"
 #include "studies/sim2real/drum_front_observables.h"
 #include "studies/sim2real/slab_profile_observables.h"
@@ -26,7 +27,7 @@ absl::StatusOr<std::vector<double>> SlabExtract(const proto::Study& study, const
   options.origin_x = Parameter(study, "origin_x_m", 0.0);
   options.two_sided = Parameter(study, "two_sided", 0.0) != 0.0;
   options.mean_diameter = record.info.mean_diameter;
-  const Snapshot& final = record.frames.back();
+  ASSIGN_OR_RETURN(const Snapshot final, record.frames.ReadLast());
   auto scalars = SlabScalarObservables(final, options);
   if (!scalars.ok()) return scalars.status();
   std::vector<double> out;
@@ -86,8 +87,10 @@ bool RegisterBuiltIns() {
   Registry()["slab_profile"] = SlabExtract;
   // The appendix-C study's own extractor, unchanged (plate at z = 0 in every config).
   Registry()["column_collapse"] = ScalarExtractor(
-      [](const proto::Study&, const RunRecord& record) {
-        return ColumnCollapseObservables(record.frames.back(), 0.0, record.info.mean_diameter);
+      [](const proto::Study&,
+         const RunRecord& record) -> absl::StatusOr<std::map<std::string, double>> {
+        ASSIGN_OR_RETURN(const Snapshot final, record.frames.ReadLast());
+        return ColumnCollapseObservables(final, 0.0, record.info.mean_diameter);
       });
   // The drum calibration's front-glass camera (App. C.2): θ_d and the v_yw(z) profile.
   Registry()["drum_front"] = DrumExtract;

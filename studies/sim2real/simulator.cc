@@ -8,6 +8,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "google/protobuf/text_format.h"
+#include "granular/common/status_macros.h"
 #include "granular/io/atomic_file.h"
 #include "granular/io/directories.h"
 #include "granular/sim/study_config.h"
@@ -69,22 +70,22 @@ bool ReadCache(const std::string& path, RunRecord* record) {
     Snapshot snapshot;
     snapshot.time = time;
     if (!ReadFrame(in, count, false, &snapshot)) return false;
-    record->frames = {snapshot};
-    return true;
+    record->frames = FrameStore();
+    return record->frames.Append(std::move(snapshot)).ok();
   }
   if (magic != kCacheMagicV2) return false;
   int64_t frames = 0;
   in >> key >> record->info.mean_diameter >> key >> record->info.time_step >> key >>
       record->steps >> key >> record->particle_steps >> key >> record->wall_seconds >> key >> frames;
   if (!in || frames <= 0) return false;
-  record->frames.clear();
+  record->frames = FrameStore();
   for (int64_t f = 0; f < frames; ++f) {
     Snapshot snapshot;
     int64_t count = 0;
     in >> key >> snapshot.time >> key >> count;
     if (!in || key != "particles" || count <= 0) return false;
     if (!ReadFrame(in, count, true, &snapshot)) return false;
-    record->frames.push_back(std::move(snapshot));
+    if (!record->frames.Append(std::move(snapshot)).ok()) return false;
   }
   return true;
 }
@@ -96,7 +97,7 @@ absl::Status WriteCache(const std::string& path, const RunRecord& record) {
                          "wall_seconds %.6g\nframes %d\n",
                          record.info.mean_diameter, record.info.time_step, record.steps,
                          record.particle_steps, record.wall_seconds, record.frames.size());
-  for (const Snapshot& s : record.frames) {
+  RETURN_IF_ERROR(record.frames.ForEachFrom(0, [&out](const Snapshot& s) {
     const ParticleFrame& p = s.particles;
     out << absl::StrFormat("time %.17g particles %d\n", s.time, p.size());
     for (size_t i = 0; i < p.size(); ++i) {
@@ -105,7 +106,8 @@ absl::Status WriteCache(const std::string& path, const RunRecord& record) {
       out << absl::StrFormat("%.10e %.10e %.10e %.10e %d %.7e %.7e %.7e\n", x.x(), x.y(), x.z(),
                              p.radii[i], p.is_fixed[i] ? 1 : 0, v.x(), v.y(), v.z());
     }
-  }
+    return absl::OkStatus();
+  }));
   return WriteFileAtomically(path, out.str());
 }
 

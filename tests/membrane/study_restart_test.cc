@@ -56,8 +56,10 @@ TEST(MembraneStudyRestartTest, RestartAndThreadsAreBitIdentical) {
   ASSERT_FALSE(uninterrupted->frames.empty());
   // The membrane is there: 64 beads plus 12³ − 10³ = 728 membrane spheres (6.5 mm at <= 0.6 mm:
   // 11 cells per edge), and its spheres touch the beads by the end.
-  EXPECT_EQ(uninterrupted->frames.back().particles.ids.size(), 64u + 728u);
-  EXPECT_FALSE(uninterrupted->frames.back().contacts.first_ids.empty());
+  const absl::StatusOr<Snapshot> last = uninterrupted->frames.ReadLast();
+  ASSERT_TRUE(last.ok()) << last.status();
+  EXPECT_EQ(last->particles.ids.size(), 64u + 728u);
+  EXPECT_FALSE(last->contacts.first_ids.empty());
 
   options.checkpoint_path = std::string(std::getenv("TEST_TMPDIR")) + "/membrane.ckpt";
   // Killed inside the ramp; it restarts from the last checkpoint taken (on a rebuild) before.
