@@ -172,6 +172,16 @@ cc_library(
 )
 
 cc_test(
+    name = "checkpoint_test",
+    size = "small",
+    srcs = ["checkpoint_test.cc"],
+    deps = [
+        ":checkpoint",
+        "@system_libs//:gtest_main",
+    ],
+)
+
+cc_test(
     name = "frame_store_test",
     size = "small",
     srcs = ["frame_store_test.cc"],

@@ -164,18 +164,29 @@ absl::Status WriteCheckpointFile(const std::string& path, const std::string& con
 absl::StatusOr<CheckpointFile> ReadCheckpointFile(const std::string& path) {
   std::ifstream file(path, std::ios::binary);
   if (!file) return absl::NotFoundError(absl::StrCat("no checkpoint at '", path, "'"));
-  std::vector<char> bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
-  if (bytes.size() < sizeof(kMagic) || !std::equal(kMagic, kMagic + sizeof(kMagic), bytes.begin())) {
+  // Read piece by piece into place: the payload (a paper-scale engine state is ~1 GB) is not
+  // copied on the way.
+  char magic[sizeof(kMagic)];
+  if (!file.read(magic, sizeof(magic)) || !std::equal(kMagic, kMagic + sizeof(kMagic), magic)) {
     return absl::DataLossError(absl::StrCat("'", path, "' is not a granular checkpoint"));
   }
-  std::vector<char> rest(bytes.begin() + sizeof(kMagic), bytes.end());
-  ByteReader reader(rest);
   CheckpointFile checkpoint;
-  if (!reader.GetString(checkpoint.config_text)) {
+  uint64_t config_size = 0;
+  const std::streamoff header_end = static_cast<std::streamoff>(sizeof(kMagic) + sizeof(config_size));
+  file.seekg(0, std::ios::end);
+  const std::streamoff file_size = file.tellg();
+  file.seekg(sizeof(kMagic));
+  if (file_size < header_end ||
+      !file.read(reinterpret_cast<char*>(&config_size), sizeof(config_size)) ||
+      config_size > static_cast<uint64_t>(file_size - header_end)) {
     return absl::DataLossError(absl::StrCat("checkpoint '", path, "' is truncated"));
   }
-  const size_t header_size = sizeof(uint64_t) + checkpoint.config_text.size();
-  checkpoint.payload.assign(rest.begin() + header_size, rest.end());
+  checkpoint.config_text.resize(config_size);
+  checkpoint.payload.resize(file_size - header_end - config_size);
+  if (!file.read(checkpoint.config_text.data(), config_size) ||
+      !file.read(checkpoint.payload.data(), checkpoint.payload.size())) {
+    return absl::DataLossError(absl::StrCat("checkpoint '", path, "' cannot be read"));
+  }
   return checkpoint;
 }
 
