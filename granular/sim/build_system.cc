@@ -284,7 +284,8 @@ absl::StatusOr<BuiltSystem> BuildSystem(const proto::Study& study, const std::st
     const proto::ParticleSource& source = study.particles(s);
     const int32_t material = material_index[source.material()];
     const double density = study.materials(material).density_kg_per_m3();
-    Rng rng = root_rng.Fork(static_cast<uint64_t>(s) + 1);
+    const Rng& source_root = source.seed() != 0 ? Rng(source.seed()) : root_rng;
+    Rng rng = source_root.Fork(static_cast<uint64_t>(s) + 1);
     switch (source.placement_case()) {
       case proto::ParticleSource::kLattice:
         if (!source.shape().empty()) {

@@ -3,6 +3,7 @@
 #include "granular/sim/build_system.h"
 
 #include <cmath>
+#include <vector>
 
 #include "granular/sim/study_config.h"
 #include "gtest/gtest.h"
@@ -100,6 +101,37 @@ TEST(BuildSystemTest, ClipNeedsAPositiveRadiusAndAnAxis) {
   EXPECT_NE(std::string(status.message()).find("particles[0].lattice.inside_cylinder.axis"),
             std::string::npos)
       << status;
+}
+
+// A source with its own seed is drawn the same whatever the study's seed: the glued layer of
+// one physical drum under several fills. Without one, the study's seed redraws every source.
+TEST(BuildSystemTest, SourceSeedKeepsItsSourceAcrossStudySeeds) {
+  auto positions = [](const proto::Study& study, bool free) {
+    absl::StatusOr<BuiltSystem> built = BuildSystem(study, ".");
+    EXPECT_TRUE(built.ok()) << built.status();
+    std::vector<double> coordinates;
+    const Particles& p = built->system->particles();
+    for (int32_t i = 0; i < p.size(); ++i) {
+      if (p.is_free(i) != free) continue;
+      for (int k = 0; k < 3; ++k) coordinates.push_back(p.position[i][k]);
+      coordinates.push_back(p.radius[i]);
+    }
+    return coordinates;
+  };
+  proto::Study first = DrumStudy(300);
+  proto::Study second = first;
+  second.set_seed(first.seed() + 1);
+  const std::vector<double> first_glued = positions(first, false);
+  EXPECT_NE(first_glued, positions(second, false));
+  EXPECT_NE(positions(first, true), positions(second, true));
+  // The source's seed set to the first study's: its layer is the first study's own.
+  second.mutable_particles(1)->set_seed(first.seed());
+  EXPECT_EQ(positions(second, false), first_glued);
+  for (proto::Study* study : {&first, &second}) study->mutable_particles(1)->set_seed(77);
+  const std::vector<double> glued = positions(first, false);
+  EXPECT_GT(glued.size(), 4u * 400);
+  EXPECT_EQ(glued, positions(second, false));
+  EXPECT_NE(positions(first, true), positions(second, true));
 }
 
 // Wall.translation reaches the engine's wall: the rear plane, moved at 1 mm/s along its normal
