@@ -156,12 +156,12 @@ absl::StatusOr<FrameStamp> RunReader::ReadFrameStamp(int index) const {
 }
 
 absl::StatusOr<Snapshot> RunReader::ReadFrame(int index) const {
-  RETURN_IF_ERROR(CheckFrameIndex(index));
+  ASSIGN_OR_RETURN(const FrameStamp stamp, ReadFrameStamp(index));
   const H5::H5File& file = impl_->file;
   const std::string frame = layout::FramePath(index);
   Snapshot s;
-  ASSIGN_OR_RETURN(s.step, ReadScalarAttribute<int64_t>(file, frame, layout::kStepAttribute));
-  ASSIGN_OR_RETURN(s.time, ReadScalarAttribute<double>(file, frame, layout::kTimeAttribute));
+  s.step = stamp.step;
+  s.time = stamp.time;
   ASSIGN_OR_RETURN(s.dimension,
                    ReadScalarAttribute<int32_t>(file, frame, layout::kDimensionAttribute));
   ASSIGN_OR_RETURN(s.domain_min, ReadVectorAttribute(file, frame, layout::kDomainMinAttribute));

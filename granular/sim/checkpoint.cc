@@ -172,7 +172,8 @@ absl::StatusOr<CheckpointFile> ReadCheckpointFile(const std::string& path) {
   }
   CheckpointFile checkpoint;
   uint64_t config_size = 0;
-  const std::streamoff header_end = static_cast<std::streamoff>(sizeof(kMagic) + sizeof(config_size));
+  const std::streamoff header_end =
+      static_cast<std::streamoff>(sizeof(kMagic) + sizeof(config_size));
   file.seekg(0, std::ios::end);
   const std::streamoff file_size = file.tellg();
   file.seekg(sizeof(kMagic));
