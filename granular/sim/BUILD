@@ -60,6 +60,15 @@ cc_library(
     ],
 )
 
+# Which materials a study's sources use and a material pair's coefficients as the engine
+# resolves them (sim2real edits, drum_sweep's wall friction).
+cc_library(
+    name = "study_materials",
+    srcs = ["study_materials.cc"],
+    hdrs = ["study_materials.h"],
+    deps = ["//proto:granular_cc_proto"],
+)
+
 cc_library(
     name = "study_config",
     srcs = ["study_config.cc"],
@@ -80,6 +89,18 @@ cc_library(
     deps = [
         "//granular/common:status_macros",
         "@system_libs//:absl",
+        "@system_libs//:protobuf",
+    ],
+)
+
+cc_test(
+    name = "study_materials_test",
+    size = "small",
+    srcs = ["study_materials_test.cc"],
+    deps = [
+        ":study_materials",
+        "//proto:granular_cc_proto",
+        "@system_libs//:gtest_main",
         "@system_libs//:protobuf",
     ],
 )

@@ -162,6 +162,9 @@ cc_library(
         "//analysis/table",
         "//granular/io:hdf5_reader",
         "//granular/io:xdmf_sidecar",
+        "//granular/sim:study_config",
+        "//granular/sim:study_materials",
+        "//proto:granular_cc_proto",
         "@system_libs//:absl",
     ],
 )
@@ -185,10 +188,13 @@ cc_test(
     name = "drum_sweep_test",
     size = "small",
     srcs = ["drum_sweep_test.cc"],
+    data = ["configs/drum_w21_mu0.6_w33.69_ci.pbtxt"],
     deps = [
         ":drum_sweep_lib",
         "//analysis/table",
         "//granular/io:hdf5_writer",
+        "//proto:granular_cc_proto",
         "@system_libs//:gtest_main",
+        "@system_libs//:protobuf",
     ],
 )

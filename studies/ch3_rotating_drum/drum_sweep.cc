@@ -11,6 +11,8 @@
 #include "analysis/table/table.h"
 #include "granular/io/hdf5_reader.h"
 #include "granular/io/xdmf_sidecar.h"
+#include "granular/sim/study_config.h"
+#include "granular/sim/study_materials.h"
 #include "studies/ch3_rotating_drum/drum_observables.h"
 
 namespace granular {
@@ -120,6 +122,44 @@ void AddFieldSpreads(const std::vector<DrumSweepMember>& members,
   out->fields_csv = table.ToCsv();
 }
 
+// One series per (family, thesis speed) whose members have at least two distinct wall
+// frictions; each quantity's straight line in μ_w over the members with layers.
+void AddFrictionSeries(const std::vector<DrumSweepMember>& members, DrumSweepAnalysis* out) {
+  std::map<std::pair<std::string, double>, std::vector<int>> by_key;
+  std::vector<std::pair<std::string, double>> order;
+  for (size_t m = 0; m < members.size(); ++m) {
+    if (!members[m].wall_friction.has_value()) continue;
+    const std::pair<std::string, double> key = {DrumSweepFamilyLabel(members[m].case_label),
+                                                *Scalar(members[m], "paper_speed_deg_per_s")};
+    if (by_key.find(key) == by_key.end()) order.push_back(key);
+    by_key[key].push_back(static_cast<int>(m));
+  }
+  for (const auto& key : order) {
+    const std::vector<int>& series_members = by_key[key];
+    std::set<double> frictions;
+    for (int m : series_members) frictions.insert(*members[m].wall_friction);
+    if (frictions.size() < 2) continue;
+    const std::string prefix = absl::StrCat("friction_series", out->friction_series.size(), "_");
+    out->friction_series.push_back(
+        {key.first, key.second, series_members, *frictions.begin(), *frictions.rbegin()});
+    out->scalars[prefix + "members"] = static_cast<double>(series_members.size());
+    out->scalars[prefix + "min_wall_friction"] = *frictions.begin();
+    out->scalars[prefix + "max_wall_friction"] = *frictions.rbegin();
+    for (const char* name : kDrumSweepFrictionQuantities) {
+      std::vector<double> x, y;
+      for (int m : series_members) {
+        if (!HasLayers(members[m])) continue;
+        if (const std::optional<double> v = FieldQuantity(members[m], std::nullopt, name);
+            v.has_value()) {
+          x.push_back(*members[m].wall_friction);
+          y.push_back(*v);
+        }
+      }
+      AddSlope(x, y, absl::StrCat(prefix, name, "_per_wall_friction"), &out->scalars);
+    }
+  }
+}
+
 // The layer depths are grid depths k·d̄ computed in metres and divided by d̄, and the CSV's
 // depths went through text: the same row can differ from a layer depth in the last bits. A
 // margin far below the grid step keeps that rounding from moving a row across a layer boundary.
@@ -153,6 +193,39 @@ std::string DrumSweepCaseLabel(const std::string& stem) {
     return label.substr(0, at) + label.substr(end);
   }
   return label;
+}
+
+std::string DrumSweepFamilyLabel(const std::string& case_label) {
+  const std::string mu = "_mu";
+  for (size_t at = case_label.find(mu); at != std::string::npos;
+       at = case_label.find(mu, at + 1)) {
+    size_t k = at + mu.size();
+    const size_t integer_start = k;
+    while (k < case_label.size() && std::isdigit(static_cast<unsigned char>(case_label[k]))) ++k;
+    if (k == integer_start || k >= case_label.size() || case_label[k] != '.') continue;
+    const size_t fraction_start = ++k;
+    while (k < case_label.size() && std::isdigit(static_cast<unsigned char>(case_label[k]))) ++k;
+    if (k == fraction_start || (k != case_label.size() && case_label[k] != '_')) continue;
+    return case_label.substr(0, at) + case_label.substr(k);
+  }
+  return case_label;
+}
+
+std::optional<double> DrumWallFriction(const proto::Study& study) {
+  const proto::ParticleSource* fill = nullptr;
+  for (const proto::ParticleSource& source : study.particles()) {
+    if (!source.has_glued_layer()) {
+      fill = &source;
+      break;
+    }
+  }
+  if (fill == nullptr) return std::nullopt;
+  for (const proto::Wall& wall : study.walls()) {
+    if (wall.has_cylinder()) {
+      return MaterialPairCoefficients(study, fill->material(), wall.material()).sliding_friction();
+    }
+  }
+  return std::nullopt;
 }
 
 absl::StatusOr<std::vector<DrumProfileRow>> ParseDrumProfiles(const std::string& csv_text,
@@ -200,6 +273,11 @@ absl::StatusOr<DrumSweepMember> LoadDrumSweepMember(const std::string& run_path)
   if (!results.ok()) return results.status();
   member.scalars = *std::move(results);
   member.seed = reader->metadata().seed;
+  if (const std::string& config_text = reader->metadata().config_text; !config_text.empty()) {
+    absl::StatusOr<proto::Study> study = ParseStudy(config_text, run_path + " /metadata config");
+    if (!study.ok()) return study.status();
+    member.wall_friction = DrumWallFriction(*study);
+  }
   if (!member.scalars.count("paper_speed_deg_per_s")) {
     return absl::InvalidArgumentError(absl::StrCat(
         run_path, ": /results lacks paper_speed_deg_per_s (not a rotating_drum run?)"));
@@ -253,6 +331,7 @@ absl::StatusOr<DrumSweepAnalysis> AnalyseDrumSweep(const std::vector<DrumSweepMe
       "stationary", "mu_i_points", "creep_points", "creep_mu_per_delta_theta_deg"};
   member_columns.insert(member_columns.end(), steady_creep_columns.begin(),
                         steady_creep_columns.end());
+  member_columns.push_back("wall_friction");
   analysis::Table members_table(std::move(member_columns));
   analysis::Table mu_i_table({"member", "z_over_d", "inertial_number", "friction_ratio"});
   analysis::Table creep_table({"member", "z_over_d", "delta_theta_deg", "friction_ratio"});
@@ -343,6 +422,7 @@ absl::StatusOr<DrumSweepAnalysis> AnalyseDrumSweep(const std::vector<DrumSweepMe
         static_cast<double>(mu_i_points), static_cast<double>(creep_points),
         creep_slopes.back()};
     for (const std::string& name : steady_creep_columns) row.push_back(Scalar(member, name));
+    row.push_back(member.wall_friction);
     members_table.AddRow(std::move(row));
   }
   s["members_with_layers"] = layered;
@@ -387,6 +467,7 @@ absl::StatusOr<DrumSweepAnalysis> AnalyseDrumSweep(const std::vector<DrumSweepMe
     }
   }
   AddFieldSpreads(members, creep_slopes, &out);
+  AddFrictionSeries(members, &out);
   out.case_labels.resize(index_of_case.size());
   for (const auto& [label, index] : index_of_case) out.case_labels[index] = label;
   out.members_csv = members_table.ToCsv();

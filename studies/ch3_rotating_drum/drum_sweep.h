@@ -22,6 +22,14 @@
 //    z_2 from the δθ profile, while z_th (= z_2 in the thesis) comes from the smooth |v| profile.
 //    I_th is fitted as read at z_th and as read at z_2 (members without inertial_number_at_z2,
 //    analysed before it existed, give no point to the second).
+//  * Against wall friction, per family and thesis speed: h_f, z_th, log10 I_th and θ_d as
+//    straight lines in μ_w (§3.4 on Figs. 3.5(b)-(c): the drum width changes h_f more than the
+//    wall friction does, and a weaker boundary effect, smaller μ_w, gives a smaller I_th). A
+//    family is a case label without its `_mu<digits>.<digits>` part, so the W ≈ 21 d̄ drum's four
+//    wall frictions are one family while its μ_r variants (`_mur...`) and the other widths are
+//    others. μ_w is read from the member's own config (DrumWallFriction), not from its name.
+// A line is fitted from 3 points with a spread in x (seeds of one field count as points), so a
+// "trend" over two speeds or two frictions rests on the seed spread of one end.
 // A member without layers (layers_found = 0) or without z_surf / z_th / z_3 contributes no
 // points of the kind that needs them and is still listed.
 //
@@ -41,6 +49,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "proto/study.pb.h"
 
 namespace granular {
 
@@ -57,6 +66,8 @@ struct DrumSweepMember {
   std::map<std::string, double> scalars;  // the run's /results
   std::vector<DrumProfileRow> profile;    // width-averaged rows, z/d̄ increasing into the bed
   std::optional<uint64_t> seed;           // the run's /metadata seed; nullopt if unknown
+  std::optional<double> wall_friction;    // DrumWallFriction of the run's config; nullopt if the
+                                          // run file keeps no config or it has no mantle
 };
 
 // The per-run scalars summarised over a field's seeds. The two log10_ ones are taken from
@@ -88,6 +99,14 @@ struct DrumSweepField {
   std::map<std::string, DrumSweepSpread> spread;  // by quantity; absent if no member has it
 };
 
+// The members of one family at one thesis speed with at least two distinct wall frictions.
+struct DrumSweepFrictionSeries {
+  std::string family_label;
+  double paper_speed_deg_per_s = 0.0;
+  std::vector<int> members;
+  double min_wall_friction = 0.0, max_wall_friction = 0.0;
+};
+
 struct DrumSweepAnalysis {
   std::map<std::string, double> scalars;
   // One row per member (in the order given): its case index (cases numbered in order of first
@@ -103,20 +122,40 @@ struct DrumSweepAnalysis {
   // index, speed, member count, then <quantity>_members, _mean, _sd per field quantity.
   std::vector<DrumSweepField> fields;
   std::string fields_csv;
+  // In order of first appearance; series k's lines are the scalars
+  // friction_series<k>_<quantity>_per_wall_friction (and _error), quantity one of
+  // kDrumSweepFrictionQuantities, per unit of μ_w.
+  std::vector<DrumSweepFrictionSeries> friction_series;
 };
+
+// The per-run scalars set against μ_w; log10_inertial_number_at_zth as in the field spreads.
+inline constexpr const char* kDrumSweepFrictionQuantities[] = {
+    "h_f_diameters", "z_th_diameters", "log10_inertial_number_at_zth", "surface_angle_deg"};
 
 // "drum_periodic_w33.69_ci" -> "drum_periodic_ci": drops the `_w<digits>.<digits>` speed part
 // and a `_seed<digits>` part; a stem without either is its own case.
 std::string DrumSweepCaseLabel(const std::string& stem);
+
+// "drum_w21_mu0.2_lite" -> "drum_w21_lite": drops a `_mu<digits>.<digits>` part followed by "_"
+// or the end (not `_mur<...>`); a label without one is its own family.
+std::string DrumSweepFamilyLabel(const std::string& case_label);
+
+// Table 3.1's wall friction of a drum config: the sliding friction of the fill (the first
+// material of a source that is not a glued layer) against the material of the cylinder wall
+// (the first wall with a cylinder shape), as the engine resolves the pair. The drum configs
+// give the glued beads and the front glass this value too (make_configs.py). nullopt without a
+// free source or a cylinder wall.
+std::optional<double> DrumWallFriction(const proto::Study& study);
 
 // The width-averaged rows of a <run>.profiles.csv (columns z_over_d, inertial_number,
 // friction_ratio, delta_theta_deg; others ignored). `source` names the text in errors.
 absl::StatusOr<std::vector<DrumProfileRow>> ParseDrumProfiles(const std::string& csv_text,
                                                               const std::string& source);
 
-// Reads a run file's /results, its /metadata seed and the <run without .h5>.profiles.csv
-// beside it. NotFound
-// names the missing file; InvalidArgument a run whose results lack paper_speed_deg_per_s.
+// Reads a run file's /results, its /metadata seed and config (for the wall friction; a run file
+// with an empty config text gives none) and the <run without .h5>.profiles.csv beside it.
+// NotFound names the missing file; InvalidArgument a run whose results lack
+// paper_speed_deg_per_s or whose config text does not parse as a study.
 absl::StatusOr<DrumSweepMember> LoadDrumSweepMember(const std::string& run_path);
 
 // Fails with InvalidArgument for no members, two members with the same label, a member

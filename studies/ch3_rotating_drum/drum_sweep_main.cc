@@ -7,7 +7,8 @@
 // Writes <prefix>.h5 (/results: the pooled fits; /metadata: the member runs),
 // <prefix>.members.csv, <prefix>.mu_i_points.csv, <prefix>.creep_points.csv,
 // <prefix>.fields.csv (per flow field: the spread over its seeds), and prints the comparison
-// with the thesis's Fig. 3.5 values and the seed spread of each field run more than once.
+// with the thesis's Fig. 3.5 values (against speed and against wall friction) and the seed
+// spread of each field run more than once.
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -65,7 +66,7 @@ void PrintComparison(const DrumSweepAnalysis& sweep) {
   auto print_slope = [&](const std::string& quantity, const char* thesis, const std::string& key,
                          const char* unit) {
     if (!s.count(key)) {
-      std::printf("  %-22s %-20s not fitted (needs >= 3 distinct speeds of this case)\n",
+      std::printf("  %-22s %-20s not fitted (needs >= 3 members at >= 2 speeds)\n",
                   quantity.c_str(), thesis);
       return;
     }
@@ -82,6 +83,35 @@ void PrintComparison(const DrumSweepAnalysis& sweep) {
                 absl::StrCat("case", k, "_log10_i_th_per_speed_decade"), "decades");
     print_slope(absl::StrCat("log10 I at z_2, ", label), "rises with speed",
                 absl::StrCat("case", k, "_log10_i_z2_per_speed_decade"), "decades");
+  }
+  // §3.4 on Figs. 3.5(b)-(c): the width moves h_f more than the wall friction does; smaller
+  // wall friction (a weaker boundary effect) gives a smaller I_th.
+  struct FrictionLine {
+    const char* quantity;
+    const char* thesis;
+    const char* unit;
+  };
+  constexpr FrictionLine kFrictionLines[] = {
+      {"h_f_diameters", "weak (W matters more)", "d"},
+      {"z_th_diameters", "-", "d"},
+      {"log10_inertial_number_at_zth", "rises with mu_w", "decades"},
+      {"surface_angle_deg", "-", "deg"}};
+  for (size_t k = 0; k < sweep.friction_series.size(); ++k) {
+    const DrumSweepFrictionSeries& series = sweep.friction_series[k];
+    std::printf("  against wall friction, %s at %g deg/s (%zu members, mu_w %g..%g):\n",
+                series.family_label.c_str(), series.paper_speed_deg_per_s, series.members.size(),
+                series.min_wall_friction, series.max_wall_friction);
+    for (const FrictionLine& line : kFrictionLines) {
+      const std::string key =
+          absl::StrCat("friction_series", k, "_", line.quantity, "_per_wall_friction");
+      if (!s.count(key)) {
+        std::printf("    %-30s %-22s not fitted (needs >= 3 members with layers)\n",
+                    line.quantity, line.thesis);
+        continue;
+      }
+      std::printf("    %-30s %-22s %.3g +- %.2g %s per unit mu_w\n", line.quantity, line.thesis,
+                  get(key), get(absl::StrCat(key, "_error")), line.unit);
+    }
   }
 }
 
@@ -137,6 +167,11 @@ absl::Status Run() {
   }
   for (size_t k = 0; k < sweep.case_labels.size(); ++k) {
     metadata.extra[absl::StrCat("case_", k)] = sweep.case_labels[k];
+  }
+  for (size_t k = 0; k < sweep.friction_series.size(); ++k) {
+    metadata.extra[absl::StrCat("friction_series_", k)] =
+        absl::StrCat(sweep.friction_series[k].family_label, " at ",
+                     sweep.friction_series[k].paper_speed_deg_per_s, " deg/s");
   }
   for (size_t f = 0; f < sweep.fields.size(); ++f) {
     metadata.extra[absl::StrCat("field_", f)] = absl::StrCat(

@@ -3,12 +3,15 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "analysis/table/table.h"
+#include "google/protobuf/text_format.h"
 #include "granular/io/hdf5_writer.h"
 #include "gtest/gtest.h"
 
@@ -160,6 +163,109 @@ TEST(DrumSweepTest, EachFieldNamesItsCaseInOrderOfFirstAppearance) {
   }
 }
 
+TEST(DrumSweepTest, FamilyLabelDropsOnlyTheWallFriction) {
+  const std::pair<const char*, const char*> case_and_family[] = {
+      {"drum_w21_mu0.2_lite", "drum_w21_lite"},
+      {"drum_w21_mu0.8", "drum_w21"},
+      {"drum_w21_mu0.4_mur0.05_lite", "drum_w21_mur0.05_lite"},
+      {"drum_periodic_lite", "drum_periodic_lite"},
+      {"drum_w21_mur0.05_lite", "drum_w21_mur0.05_lite"},  // rolling friction: not a wall friction
+      {"drum_w21_mu0._lite", "drum_w21_mu0._lite"},        // no fraction
+      {"drum_w21_mu0.4x_lite", "drum_w21_mu0.4x_lite"}};
+  for (const auto& [case_label, family] : case_and_family) {
+    EXPECT_EQ(DrumSweepFamilyLabel(case_label), family) << case_label;
+  }
+}
+
+proto::Study ParseStudyText(const std::string& text) {
+  proto::Study study;
+  EXPECT_TRUE(google::protobuf::TextFormat::ParseFromString(text, &study)) << text;
+  return study;
+}
+
+// The materials, sources and walls of a drum config (make_configs.py), without the rest.
+constexpr char kDrumMaterials[] = R"pb(
+  materials { name: "glass" }
+  materials { name: "wall_glass" }
+  contact {
+    default_pair { sliding_friction: 0.4 }
+    pairs { first: "glass" second: "wall_glass" coefficients { sliding_friction: 0.8 } }
+  }
+  particles { material: "wall_glass" glued_layer { wall: "mantle" } }
+  particles { material: "glass" lattice {} }
+)pb";
+
+TEST(DrumSweepTest, WallFrictionIsTheFillAgainstTheMantle) {
+  const std::string walls = R"pb(
+    walls { name: "rear" material: "glass" plane {} }
+    walls { name: "mantle" material: "wall_glass" cylinder {} })pb";
+  EXPECT_EQ(DrumWallFriction(ParseStudyText(absl::StrCat(kDrumMaterials, walls))),
+            std::optional<double>(0.8));
+  // A periodic drum's mantle with no pair listed: the default pair, Table 3.1's 0.4.
+  EXPECT_EQ(DrumWallFriction(ParseStudyText(R"pb(
+              particles { material: "glass" lattice {} }
+              contact { default_pair { sliding_friction: 0.4 } }
+              walls { name: "mantle" material: "glass" cylinder {} })pb")),
+            std::optional<double>(0.4));
+  EXPECT_EQ(DrumWallFriction(ParseStudyText(absl::StrCat(
+                kDrumMaterials, R"pb(walls { name: "floor" material: "wall_glass" plane {} })pb"))),
+            std::nullopt);
+}
+
+TEST(DrumSweepTest, LinesInWallFrictionPerFamilyAndSpeed) {
+  // W21 at 33.69 deg/s: four frictions, the 0.4 field with two seeds; h_f = 9 + 5 mu_w and
+  // theta_d = 28 + 10 mu_w exactly. One W21 field at 11.23 deg/s (one friction: no series) and
+  // a mu_r variant at 33.69 deg/s (its own family: not in the W21 line).
+  std::vector<DrumSweepMember> members;
+  const double frictions[] = {0.2, 0.4, 0.4, 0.6, 0.8};
+  for (int k = 0; k < 5; ++k) {
+    const double mu_w = frictions[k];
+    DrumSweepMember m = SyntheticMember(
+        absl::StrCat("drum_w21_mu", mu_w, "_w33.69_lite", k == 2 ? "_seed2" : ""), 33.69, 12.0,
+        9.0 + 5.0 * mu_w, 0.41, 0.86, 0.6, -0.01);
+    m.seed = k == 2 ? 2 : 1;
+    m.wall_friction = mu_w;
+    m.scalars["surface_angle_deg"] = 28.0 + 10.0 * mu_w;
+    members.push_back(m);
+  }
+  DrumSweepMember slow =
+      SyntheticMember("drum_w21_mu0.4_w11.23_lite", 11.23, 12.0, 50.0, 0.41, 0.86, 0.6, -0.01);
+  slow.wall_friction = 0.4;
+  members.push_back(slow);
+  DrumSweepMember rolling = SyntheticMember("drum_w21_mu0.4_mur0.05_w33.69_lite", 33.69, 12.0,
+                                            50.0, 0.41, 0.86, 0.6, -0.01);
+  rolling.wall_friction = 0.4;
+  members.push_back(rolling);
+  // No config in its run file: in no series.
+  DrumSweepMember unknown = SyntheticMember("drum_w21_mu0.6_w33.69_lite_seed3", 33.69, 12.0, 50.0,
+                                            0.41, 0.86, 0.6, -0.01);
+  unknown.seed = 3;
+  members.push_back(unknown);
+
+  absl::StatusOr<DrumSweepAnalysis> sweep = AnalyseDrumSweep(members);
+  ASSERT_TRUE(sweep.ok()) << sweep.status();
+  ASSERT_EQ(sweep->friction_series.size(), 1u);
+  const DrumSweepFrictionSeries& series = sweep->friction_series[0];
+  EXPECT_EQ(series.family_label, "drum_w21_lite");
+  EXPECT_EQ(series.paper_speed_deg_per_s, 33.69);
+  EXPECT_EQ(series.members, (std::vector<int>{0, 1, 2, 3, 4}));
+  EXPECT_EQ(series.min_wall_friction, 0.2);
+  EXPECT_EQ(series.max_wall_friction, 0.8);
+  const auto& s = sweep->scalars;
+  EXPECT_NEAR(s.at("friction_series0_h_f_diameters_per_wall_friction"), 5.0, 1e-12);
+  EXPECT_NEAR(s.at("friction_series0_h_f_diameters_per_wall_friction_error"), 0.0, 1e-12);
+  EXPECT_NEAR(s.at("friction_series0_surface_angle_deg_per_wall_friction"), 10.0, 1e-12);
+  EXPECT_NEAR(s.at("friction_series0_z_th_diameters_per_wall_friction"), 0.0, 1e-12);
+  EXPECT_EQ(s.at("friction_series0_members"), 5.0);
+  EXPECT_EQ(s.count("friction_series1_members"), 0u);
+  // The members table carries each member's wall friction (empty where unknown).
+  absl::StatusOr<analysis::Table> table = analysis::Table::FromCsv(sweep->members_csv, "members");
+  ASSERT_TRUE(table.ok()) << table.status();
+  const std::vector<std::optional<double>> column = *table->Column("wall_friction");
+  EXPECT_EQ(column[3], std::optional<double>(0.6));
+  EXPECT_EQ(column[7], std::nullopt);
+}
+
 TEST(DrumSweepTest, PooledFitsRecoverTheLawsOfEveryMember) {
   // Three speeds of one case; the deeper z_th at higher speed adds lower-I points, so only
   // pooling covers I from ~1e-3 to 0.2.
@@ -288,7 +394,40 @@ TEST(DrumSweepTest, LoadsARunFileAndItsProfileTable) {
   EXPECT_EQ(member->scalars.at("z_th_diameters"), 9.0);
   EXPECT_EQ(member->profile.size(), 1u);
   EXPECT_EQ(member->seed, std::optional<uint64_t>(7));
+  EXPECT_EQ(member->wall_friction, std::nullopt);  // no config kept in this run file
   EXPECT_FALSE(LoadDrumSweepMember(dir + "/x.csv").ok());
+}
+
+TEST(DrumSweepTest, ReadsTheWallFrictionFromTheRunsConfig) {
+  const std::string dir = std::getenv("TEST_TMPDIR");
+  const std::string config_path =
+      std::string(std::getenv("TEST_SRCDIR")) +
+      "/granular/studies/ch3_rotating_drum/configs/drum_w21_mu0.6_w33.69_ci.pbtxt";
+  std::ifstream config_file(config_path);
+  ASSERT_TRUE(config_file) << config_path;
+  const std::string config_text((std::istreambuf_iterator<char>(config_file)),
+                                std::istreambuf_iterator<char>());
+  auto write_run = [&](const std::string& stem, const std::string& text) {
+    RunMetadata metadata;
+    metadata.study_name = "ch3_rotating_drum";
+    metadata.config_text = text;
+    absl::StatusOr<RunWriter> writer = RunWriter::Create(dir + "/" + stem + ".h5", metadata);
+    ASSERT_TRUE(writer.ok()) << writer.status();
+    ASSERT_TRUE(writer->WriteScalarResults({{"paper_speed_deg_per_s", 33.69}}).ok());
+    ASSERT_TRUE(writer->Finish().ok());
+    std::ofstream(dir + "/" + stem + ".profiles.csv")
+        << "z_over_d,inertial_number,friction_ratio,delta_theta_deg\n0,0.1,0.45,2\n";
+  };
+  write_run("drum_w21_mu0.6_w33.69_ci", config_text);
+  absl::StatusOr<DrumSweepMember> member =
+      LoadDrumSweepMember(dir + "/drum_w21_mu0.6_w33.69_ci.h5");
+  ASSERT_TRUE(member.ok()) << member.status();
+  EXPECT_EQ(member->wall_friction, std::optional<double>(0.6));
+  // A config that does not parse is an error naming the run, not a member without μ_w.
+  write_run("broken", "walls { no_such_field: 1 }");
+  const absl::Status broken = LoadDrumSweepMember(dir + "/broken.h5").status();
+  EXPECT_EQ(broken.code(), absl::StatusCode::kInvalidArgument) << broken;
+  EXPECT_NE(broken.message().find("broken.h5"), std::string::npos) << broken;
 }
 
 }  // namespace

@@ -36,6 +36,7 @@ cc_library(
     srcs = ["effects.cc"],
     hdrs = ["effects.h"],
     deps = [
+        "//granular/sim:study_materials",
         "//proto:granular_cc_proto",
         "@system_libs//:absl",
     ],

@@ -75,7 +75,9 @@ std::vector<std::string> BaseMaterials(const proto::Study& study) {
 void SetSliding(proto::Study* study, const std::vector<std::string>& first,
                 const std::vector<std::string>& second, double mu) {
   for (const std::string& a : first)
-    for (const std::string& b : second) MutablePair(study, a, b)->set_sliding_friction(mu);
+    for (const std::string& b : second) {
+      MutableMaterialPairCoefficients(study, a, b)->set_sliding_friction(mu);
+    }
 }
 
 EffectDefinition RollingResistance() {
@@ -90,7 +92,7 @@ EffectDefinition RollingResistance() {
   e.baseline = [](const proto::Study& s) -> absl::StatusOr<Values> {
     const std::string m = FreeParticleMaterials(s).front();
     if (s.contact().rolling().model() == proto::RollingResistance::NONE) return Values{0.0};
-    return Values{Pair(s, m, m).rolling_friction()};
+    return Values{MaterialPairCoefficients(s, m, m).rolling_friction()};
   };
   e.applicable = Always;
   e.apply = [](const Values& v, proto::Study* s) {
@@ -103,7 +105,9 @@ EffectDefinition RollingResistance() {
       if (w.rolling_friction()) others.push_back(w.material());
     s->mutable_contact()->mutable_default_pair()->set_rolling_friction(v[0]);
     for (const std::string& a : free)
-      for (const std::string& b : others) MutablePair(s, a, b)->set_rolling_friction(v[0]);
+      for (const std::string& b : others) {
+        MutableMaterialPairCoefficients(s, a, b)->set_rolling_friction(v[0]);
+      }
     return absl::OkStatus();
   };
   return e;
@@ -129,7 +133,8 @@ EffectDefinition SideWallFriction() {
   e.baseline = [](const proto::Study& s) -> absl::StatusOr<Values> {
     const auto walls = StandingSideWalls(s);
     if (walls.empty()) return absl::FailedPreconditionError("no standing side walls");
-    return Values{Pair(s, FreeParticleMaterials(s).front(), walls.front()->material())
+    return Values{MaterialPairCoefficients(s, FreeParticleMaterials(s).front(),
+                                           walls.front()->material())
                       .sliding_friction()};
   };
   e.applicable = [](const proto::Study& s) {
@@ -158,7 +163,8 @@ EffectDefinition BaseFrictionAndDamping() {
   e.baseline = [](const proto::Study& s) -> absl::StatusOr<Values> {
     const auto base = BaseMaterials(s);
     if (base.empty()) return absl::FailedPreconditionError("no floor or glued layer");
-    return Values{Pair(s, FreeParticleMaterials(s).front(), base.front()).sliding_friction(),
+    return Values{MaterialPairCoefficients(s, FreeParticleMaterials(s).front(), base.front())
+                      .sliding_friction(),
                   s.integrator().global_damping_per_s()};
   };
   e.applicable = [](const proto::Study& s) {
@@ -249,7 +255,7 @@ EffectDefinition Restitution() {
                    {"contact.default_pair.restitution", "contact.pairs[*].restitution"}}};
   e.baseline = [](const proto::Study& s) -> absl::StatusOr<Values> {
     const std::string m = FreeParticleMaterials(s).front();
-    return Values{Pair(s, m, m).restitution()};
+    return Values{MaterialPairCoefficients(s, m, m).restitution()};
   };
   e.applicable = [](const proto::Study& s) {
     if (!s.contact().has_hooke() || !s.contact().hooke().damping_from_restitution())
@@ -282,15 +288,18 @@ EffectDefinition ParticleFriction() {
                    0.1, 0.3}};
   e.baseline = [](const proto::Study& s) -> absl::StatusOr<Values> {
     const std::string m = FreeParticleMaterials(s).front();
-    return Values{Pair(s, m, m).sliding_friction()};
+    return Values{MaterialPairCoefficients(s, m, m).sliding_friction()};
   };
   e.applicable = Always;
   e.apply = [](const Values& v, proto::Study* s) {
     const std::vector<std::string> free = FreeParticleMaterials(*s);
     const std::string m = free.front();
-    if (Pair(*s, m, m).sliding_friction() == s->contact().default_pair().sliding_friction()) {
+    if (MaterialPairCoefficients(*s, m, m).sliding_friction() ==
+        s->contact().default_pair().sliding_friction()) {
       // Pairs that inherit default_pair keep inheriting the old value: pin them first.
-      for (const proto::Material& other : s->materials()) (void)MutablePair(s, m, other.name());
+      for (const proto::Material& other : s->materials()) {
+        (void)MutableMaterialPairCoefficients(s, m, other.name());
+      }
     }
     s->mutable_contact()->mutable_default_pair()->set_sliding_friction(v[0]);
     SetSliding(s, free, free, v[0]);

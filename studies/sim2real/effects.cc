@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
-#include <set>
 
 #include "absl/strings/str_cat.h"
 
@@ -111,45 +110,6 @@ EffectRegistrar::EffectRegistrar(EffectDefinition effect) {
     std::fprintf(stderr, "sim2real effect library: %s\n", status.ToString().c_str());
     std::abort();
   }
-}
-
-std::vector<std::string> FreeParticleMaterials(const proto::Study& study) {
-  std::set<std::string> names;
-  for (const proto::ParticleSource& s : study.particles())
-    if (!s.has_glued_layer()) names.insert(s.material());
-  return {names.begin(), names.end()};
-}
-
-std::vector<std::string> GluedParticleMaterials(const proto::Study& study) {
-  std::set<std::string> names;
-  for (const proto::ParticleSource& s : study.particles())
-    if (s.has_glued_layer()) names.insert(s.material());
-  return {names.begin(), names.end()};
-}
-
-namespace {
-bool SamePair(const proto::MaterialPair& pair, const std::string& a, const std::string& b) {
-  return (pair.first() == a && pair.second() == b) || (pair.first() == b && pair.second() == a);
-}
-}  // namespace
-
-proto::PairCoefficients* MutablePair(proto::Study* study, const std::string& a,
-                                     const std::string& b) {
-  proto::ContactLaw* law = study->mutable_contact();
-  for (proto::MaterialPair& pair : *law->mutable_pairs())
-    if (SamePair(pair, a, b)) return pair.mutable_coefficients();
-  proto::MaterialPair* pair = law->add_pairs();
-  pair->set_first(a);
-  pair->set_second(b);
-  *pair->mutable_coefficients() = law->default_pair();
-  return pair->mutable_coefficients();
-}
-
-const proto::PairCoefficients& Pair(const proto::Study& study, const std::string& a,
-                                    const std::string& b) {
-  for (const proto::MaterialPair& pair : study.contact().pairs())
-    if (SamePair(pair, a, b)) return pair.coefficients();
-  return study.contact().default_pair();
 }
 
 }  // namespace granular::sim2real

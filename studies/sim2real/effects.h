@@ -17,6 +17,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "granular/sim/study_materials.h"
 #include "proto/sim2real.pb.h"
 #include "proto/study.pb.h"
 
@@ -89,15 +90,6 @@ struct EffectRegistrar {
   static const ::granular::sim2real::EffectRegistrar SIM2REAL_CONCAT(effect_registrar_,      \
                                                                      __LINE__)(              \
       definition_expression)
-
-// Helpers for effects: materials used by free (lattice/data-file) and fixed (glued) sources.
-std::vector<std::string> FreeParticleMaterials(const proto::Study& study);
-std::vector<std::string> GluedParticleMaterials(const proto::Study& study);
-// The coefficients for the pair (a, b), added (as a copy of default_pair) if not listed.
-proto::PairCoefficients* MutablePair(proto::Study* study, const std::string& a,
-                                     const std::string& b);
-const proto::PairCoefficients& Pair(const proto::Study& study, const std::string& a,
-                                    const std::string& b);
 
 }  // namespace granular::sim2real
 

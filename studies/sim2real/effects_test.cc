@@ -55,12 +55,12 @@ TEST(EffectLibrary, DrumSideWallsAreTheEndWalls) {
   ASSERT_TRUE(e->applicable(*drum).ok());
   proto::Study edited = *drum;
   ASSERT_TRUE(e->apply({0.6}, &edited).ok());
-  EXPECT_DOUBLE_EQ(Pair(edited, "glass", "side_glass").sliding_friction(), 0.6);
-  EXPECT_DOUBLE_EQ(Pair(edited, "glass", "wall_glass").sliding_friction(), 0.4);
+  EXPECT_DOUBLE_EQ(MaterialPairCoefficients(edited, "glass", "side_glass").sliding_friction(), 0.6);
+  EXPECT_DOUBLE_EQ(MaterialPairCoefficients(edited, "glass", "wall_glass").sliding_friction(), 0.4);
   const EffectDefinition* base = EffectRegistry::Global().Find("base_friction_and_damping");
   ASSERT_TRUE(base->apply({0.2, 5.0}, &edited).ok());
-  EXPECT_DOUBLE_EQ(Pair(edited, "glass", "wall_glass").sliding_friction(), 0.2);
-  EXPECT_DOUBLE_EQ(Pair(edited, "glass", "side_glass").sliding_friction(), 0.6);
+  EXPECT_DOUBLE_EQ(MaterialPairCoefficients(edited, "glass", "wall_glass").sliding_friction(), 0.2);
+  EXPECT_DOUBLE_EQ(MaterialPairCoefficients(edited, "glass", "side_glass").sliding_friction(), 0.6);
 }
 
 // The slab keeps its side walls: both channel walls and the back wall, not the far end stop.
@@ -73,16 +73,16 @@ TEST(EffectLibrary, SlabSideWallsExcludeTheEndStop) {
   const EffectDefinition* e = EffectRegistry::Global().Find("side_wall_friction");
   ASSERT_EQ(slab.walls(4).name(), "end");
   ASSERT_TRUE(e->apply({0.6}, &slab).ok());
-  EXPECT_DOUBLE_EQ(Pair(slab, "glass", "side_glass").sliding_friction(), 0.6);
-  EXPECT_NE(Pair(slab, "glass", "end_glass").sliding_friction(), 0.6);
+  EXPECT_DOUBLE_EQ(MaterialPairCoefficients(slab, "glass", "side_glass").sliding_friction(), 0.6);
+  EXPECT_NE(MaterialPairCoefficients(slab, "glass", "end_glass").sliding_friction(), 0.6);
 }
 
 TEST(EffectLibrary, ParticleFrictionLeavesWallPairsAlone) {
   proto::Study slab = Slab();
   const EffectDefinition* e = EffectRegistry::Global().Find("particle_friction");
   ASSERT_TRUE(e->apply({0.7}, &slab).ok());
-  EXPECT_DOUBLE_EQ(Pair(slab, "glass", "glass").sliding_friction(), 0.7);
-  EXPECT_DOUBLE_EQ(Pair(slab, "glass", "side_glass").sliding_friction(), 0.1);
+  EXPECT_DOUBLE_EQ(MaterialPairCoefficients(slab, "glass", "glass").sliding_friction(), 0.7);
+  EXPECT_DOUBLE_EQ(MaterialPairCoefficients(slab, "glass", "side_glass").sliding_friction(), 0.1);
 }
 
 // A model's search range replaces the searched range of that parameter only, keeps the
