@@ -80,6 +80,7 @@ sh_test(
     srcs = ["lite_records_test.sh"],
     data = [
         ":drum_sweep",
+        "README.md",
         "drum_tables.py",
         "lite_records_test.py",
         "mu_i_cut.py",

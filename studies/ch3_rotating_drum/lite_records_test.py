@@ -10,10 +10,13 @@ pool. So this checks, per record:
   * the μ(I) fit that drum_observables.h step 7 made (mu_s, mu_i_slope_b, mu_1, mu_2) is what
     the record's own profiles.csv gives with that rule (mu_i_cut.py at z_th), so a table and a
     /results from two different analyses are caught;
-and then that drum_sweep pools all records (it reads the same files a user would pass it).
+and then that drum_sweep pools all records (it reads the same files a user would pass it) with
+each one's wall friction read from its own config, and that the README's grid of the 30 fields
+names every record.
 """
 import glob
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -73,6 +76,40 @@ class LiteRecordsTest(unittest.TestCase):
             members = read_csv(prefix + ".members.csv")
             self.assertEqual(members["member"].size, len(RECORDS))
             self.assertTrue(np.all(np.isfinite(members["surface_angle_deg"])))
+            # The wall friction comes from each record's own config; Table 3.1's value is in
+            # the stem (the periodic drum's mantle: 0.4).
+            for record, mu_w in zip(RECORDS, members["wall_friction"]):
+                match = re.search(r"_mu(\d+\.\d+)_", os.path.basename(record))
+                self.assertEqual(mu_w, float(match.group(1)) if match else 0.4, record)
+
+    def test_readme_grid_names_every_record(self):
+        """The README's grid of the 30 fields ("Not done yet") says "record" exactly where
+        lite_records/ holds one, so a new record cannot land without its cell."""
+        with open(os.path.join(HERE, "README.md")) as readme:
+            lines = readme.read().split("\n")
+        grid_header = "| configuration | 2.59 °/s |"
+        header = next(k for k, line in enumerate(lines) if line.startswith(grid_header))
+        speeds = [cell.strip().split()[0] for cell in lines[header].strip("|").split("|")[1:]]
+        cases = {"periodic": "periodic"}
+        cells = {}
+        for line in lines[header + 2:]:
+            if not line.startswith("|"):
+                break
+            row = [cell.strip() for cell in line.strip().strip("|").split("|")]
+            width = re.search(r"W ≈ (\d+) d̄, μ_w (\d\.\d)", row[0])
+            case = f"w{width.group(1)}_mu{width.group(2)}" if width else cases[row[0]]
+            for speed, cell in zip(speeds, row[1:]):
+                cells[(case, float(speed))] = cell
+        self.assertEqual(len(cells), 30)
+        recorded = set()
+        for record in RECORDS:
+            match = re.match(r"drum_(.+)_w(\d+\.\d+)_lite(_seed\d+)?\.h5$",
+                             os.path.basename(record))
+            self.assertIsNotNone(match, record)
+            recorded.add((match.group(1), float(match.group(2))))
+        for key, cell in cells.items():
+            with self.subTest(field=key):
+                self.assertEqual("record" in cell, key in recorded, cell)
 
 
 if __name__ == "__main__":
