@@ -1,6 +1,6 @@
 // study_materials.h -- reading a study config's materials: which materials the free and the
-// glued particle sources use, and the contact coefficients of a material pair as the engine
-// resolves them (the listed pair in either order, else contact.default_pair; build_system.cc).
+// glued particle sources use, and the contact coefficients of a material pair (the listed pair
+// in either order, else contact.default_pair, as build_system.cc resolves them).
 // Studies that edit a config (sim2real's candidate effects) and post-processors that report a
 // run's parameters (drum_sweep's wall friction) read pairs through one rule.
 #ifndef GRANULAR_SIM_STUDY_MATERIALS_H_
@@ -18,7 +18,10 @@ std::vector<std::string> FreeParticleMaterials(const proto::Study& study);
 // Sorted, without repeats: materials of glued-layer sources.
 std::vector<std::string> GluedParticleMaterials(const proto::Study& study);
 
-// The coefficients the engine uses for materials a and b.
+// The coefficients of the first listing of the pair (a, b) in either order, else default_pair.
+// study_config does not refuse a pair listed twice, and build_system.cc then uses the last
+// listing: for a config that lists each pair once (every config here) this is what the engine
+// uses.
 const proto::PairCoefficients& MaterialPairCoefficients(const proto::Study& study,
                                                          const std::string& a,
                                                          const std::string& b);

@@ -145,17 +145,18 @@ void AddFrictionSeries(const std::vector<DrumSweepMember>& members, DrumSweepAna
     out->scalars[prefix + "members"] = static_cast<double>(series_members.size());
     out->scalars[prefix + "min_wall_friction"] = *frictions.begin();
     out->scalars[prefix + "max_wall_friction"] = *frictions.rbegin();
-    for (const char* name : kDrumSweepFrictionQuantities) {
+    for (const DrumSweepFrictionQuantity& quantity : kDrumSweepFrictionQuantities) {
       std::vector<double> x, y;
       for (int m : series_members) {
         if (!HasLayers(members[m])) continue;
-        if (const std::optional<double> v = FieldQuantity(members[m], std::nullopt, name);
+        if (const std::optional<double> v =
+                FieldQuantity(members[m], std::nullopt, quantity.scalar);
             v.has_value()) {
           x.push_back(*members[m].wall_friction);
           y.push_back(*v);
         }
       }
-      AddSlope(x, y, absl::StrCat(prefix, name, "_per_wall_friction"), &out->scalars);
+      AddSlope(x, y, absl::StrCat(prefix, quantity.scalar, "_per_wall_friction"), &out->scalars);
     }
   }
 }

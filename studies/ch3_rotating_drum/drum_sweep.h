@@ -123,14 +123,24 @@ struct DrumSweepAnalysis {
   std::vector<DrumSweepField> fields;
   std::string fields_csv;
   // In order of first appearance; series k's lines are the scalars
-  // friction_series<k>_<quantity>_per_wall_friction (and _error), quantity one of
+  // friction_series<k>_<scalar>_per_wall_friction (and _error), scalar one of
   // kDrumSweepFrictionQuantities, per unit of μ_w.
   std::vector<DrumSweepFrictionSeries> friction_series;
 };
 
-// The per-run scalars set against μ_w; log10_inertial_number_at_zth as in the field spreads.
-inline constexpr const char* kDrumSweepFrictionQuantities[] = {
-    "h_f_diameters", "z_th_diameters", "log10_inertial_number_at_zth", "surface_angle_deg"};
+// A per-run scalar set against μ_w (log10_inertial_number_at_zth as in the field spreads), with
+// §3.4's reading of it on Figs. 3.5(b)-(c) ("-" where the thesis says nothing) and its unit,
+// for the printed comparison.
+struct DrumSweepFrictionQuantity {
+  const char* scalar;
+  const char* thesis;
+  const char* unit;
+};
+inline constexpr DrumSweepFrictionQuantity kDrumSweepFrictionQuantities[] = {
+    {"h_f_diameters", "weak (W matters more)", "d"},
+    {"z_th_diameters", "-", "d"},
+    {"log10_inertial_number_at_zth", "rises with mu_w", "decades"},
+    {"surface_angle_deg", "-", "deg"}};
 
 // "drum_periodic_w33.69_ci" -> "drum_periodic_ci": drops the `_w<digits>.<digits>` speed part
 // and a `_seed<digits>` part; a stem without either is its own case.

@@ -84,32 +84,20 @@ void PrintComparison(const DrumSweepAnalysis& sweep) {
     print_slope(absl::StrCat("log10 I at z_2, ", label), "rises with speed",
                 absl::StrCat("case", k, "_log10_i_z2_per_speed_decade"), "decades");
   }
-  // §3.4 on Figs. 3.5(b)-(c): the width moves h_f more than the wall friction does; smaller
-  // wall friction (a weaker boundary effect) gives a smaller I_th.
-  struct FrictionLine {
-    const char* quantity;
-    const char* thesis;
-    const char* unit;
-  };
-  constexpr FrictionLine kFrictionLines[] = {
-      {"h_f_diameters", "weak (W matters more)", "d"},
-      {"z_th_diameters", "-", "d"},
-      {"log10_inertial_number_at_zth", "rises with mu_w", "decades"},
-      {"surface_angle_deg", "-", "deg"}};
   for (size_t k = 0; k < sweep.friction_series.size(); ++k) {
     const DrumSweepFrictionSeries& series = sweep.friction_series[k];
     std::printf("  against wall friction, %s at %g deg/s (%zu members, mu_w %g..%g):\n",
                 series.family_label.c_str(), series.paper_speed_deg_per_s, series.members.size(),
                 series.min_wall_friction, series.max_wall_friction);
-    for (const FrictionLine& line : kFrictionLines) {
+    for (const DrumSweepFrictionQuantity& line : kDrumSweepFrictionQuantities) {
       const std::string key =
-          absl::StrCat("friction_series", k, "_", line.quantity, "_per_wall_friction");
+          absl::StrCat("friction_series", k, "_", line.scalar, "_per_wall_friction");
       if (!s.count(key)) {
         std::printf("    %-30s %-22s not fitted (needs >= 3 members with layers)\n",
-                    line.quantity, line.thesis);
+                    line.scalar, line.thesis);
         continue;
       }
-      std::printf("    %-30s %-22s %.3g +- %.2g %s per unit mu_w\n", line.quantity, line.thesis,
+      std::printf("    %-30s %-22s %.3g +- %.2g %s per unit mu_w\n", line.scalar, line.thesis,
                   get(key), get(absl::StrCat(key, "_error")), line.unit);
     }
   }
