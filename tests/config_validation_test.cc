@@ -1,6 +1,7 @@
 // Every invalid config is refused before anything runs, with the field path, the value and the
 // allowed range in the message.
 #include <string>
+#include <utility>
 
 #include "granular/sim/build_system.h"
 #include "granular/sim/study_config.h"
@@ -148,6 +149,27 @@ TEST(ConfigValidationTest, UnknownMaterialReference) {
   proto::Study study = Valid();
   study.mutable_walls(0)->set_material("steel");
   ExpectRejected(study, "walls[0].material", "steel");
+}
+
+TEST(ConfigValidationTest, MaterialPairListedTwice) {
+  proto::Study study = Valid();
+  proto::MaterialPair* pair = study.mutable_contact()->add_pairs();
+  pair->set_first("glass");
+  pair->set_second("plate");
+  *pair->mutable_coefficients() = study.contact().default_pair();
+  ASSERT_TRUE(ValidateStudy(study).ok()) << ValidateStudy(study);
+  // The same pair in the other order, and again in the same order: both are the first pair again.
+  for (const auto& [first, second] : {std::pair{"plate", "glass"}, std::pair{"glass", "plate"}}) {
+    proto::Study twice = study;
+    proto::MaterialPair* again = twice.mutable_contact()->add_pairs();
+    again->set_first(first);
+    again->set_second(second);
+    *again->mutable_coefficients() = study.contact().default_pair();
+    again->mutable_coefficients()->set_sliding_friction(0.8);
+    const int index = twice.contact().pairs_size() - 1;
+    ExpectRejected(twice, "contact.pairs[" + std::to_string(index) + "]",
+                   "already contact.pairs[" + std::to_string(index - 1) + "]");
+  }
 }
 
 TEST(ConfigValidationTest, EmptyDomain) {

@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
+#include <string>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
@@ -445,11 +447,23 @@ absl::Status ValidateStudy(const proto::Study& study) {
                         "contact.rolling.rolling_damping_ratio", ">= 0",
                         contact.rolling().rolling_damping_ratio()));
   RETURN_IF_ERROR(ValidatePair(contact.default_pair(), "contact.default_pair"));
+  // A pair listed twice would leave two readers of the config free to disagree on which listing
+  // counts (an edit through one listing that the engine never sees), so a pair is listed once.
+  std::map<std::pair<std::string, std::string>, int> listed_pairs;
   for (int i = 0; i < contact.pairs_size(); ++i) {
     const std::string path = absl::StrCat("contact.pairs[", i, "]");
-    RETURN_IF_ERROR(known_material(contact.pairs(i).first(), path + ".first"));
-    RETURN_IF_ERROR(known_material(contact.pairs(i).second(), path + ".second"));
-    RETURN_IF_ERROR(ValidatePair(contact.pairs(i).coefficients(), path + ".coefficients"));
+    const proto::MaterialPair& pair = contact.pairs(i);
+    RETURN_IF_ERROR(known_material(pair.first(), path + ".first"));
+    RETURN_IF_ERROR(known_material(pair.second(), path + ".second"));
+    RETURN_IF_ERROR(ValidatePair(pair.coefficients(), path + ".coefficients"));
+    const auto [it, first_listing] =
+        listed_pairs.emplace(std::minmax(pair.first(), pair.second()), i);
+    if (!first_listing) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          path, " lists the pair (\"", pair.first(), "\", \"", pair.second(),
+          "\") again, already contact.pairs[", it->second,
+          "]; each material pair may be listed once, in either order"));
+    }
   }
 
   std::set<std::string> wall_names;

@@ -18,10 +18,8 @@ std::vector<std::string> FreeParticleMaterials(const proto::Study& study);
 // Sorted, without repeats: materials of glued-layer sources.
 std::vector<std::string> GluedParticleMaterials(const proto::Study& study);
 
-// The coefficients of the first listing of the pair (a, b) in either order, else default_pair.
-// study_config does not refuse a pair listed twice, and build_system.cc then uses the last
-// listing: for a config that lists each pair once (every config here) this is what the engine
-// uses.
+// The coefficients of the pair (a, b) as listed in either order, else default_pair: what the
+// engine uses (study_config refuses a pair listed twice, so there is one listing to find).
 const proto::PairCoefficients& MaterialPairCoefficients(const proto::Study& study,
                                                          const std::string& a,
                                                          const std::string& b);
