@@ -138,6 +138,7 @@ cc_binary(
         "//granular/io:atomic_file",
         "//granular/io:hdf5_reader",
         "//studies/common:run_file",
+        "//studies/common:sampling_block",
         "//granular/io:hdf5_writer",
         "//granular/io:xdmf_sidecar",
         "@system_libs//:absl",

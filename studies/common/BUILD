@@ -63,6 +63,28 @@ cc_test(
 )
 
 cc_library(
+    name = "sampling_block",
+    srcs = ["sampling_block.cc"],
+    hdrs = ["sampling_block.h"],
+    deps = [
+        "//granular/common:status_macros",
+        "//granular/sim:study_runner",
+        "//proto:granular_cc_proto",
+        "@system_libs//:absl",
+    ],
+)
+
+cc_test(
+    name = "sampling_block_test",
+    size = "small",
+    srcs = ["sampling_block_test.cc"],
+    deps = [
+        ":sampling_block",
+        "@system_libs//:gtest_main",
+    ],
+)
+
+cc_library(
     name = "study_main",
     srcs = ["study_main.cc"],
     hdrs = ["study_main.h"],
