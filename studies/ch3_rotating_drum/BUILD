@@ -100,6 +100,19 @@ sh_test(
     ] + glob(["lite_records/*"]),
 )
 
+# z2_rise.py (README "Window to window") on δθ ramps with a known rise depth and on the kept
+# records.
+sh_test(
+    name = "z2_rise_test",
+    size = "small",
+    srcs = ["z2_rise_test.sh"],
+    data = [
+        "drum_tables.py",
+        "z2_rise.py",
+        "z2_rise_test.py",
+    ] + glob(["lite_records/*"]),
+)
+
 # mu_i_cut.py (README "The narrow walled lite fields") on profiles with a known μ(I).
 sh_test(
     name = "mu_i_cut_test",
