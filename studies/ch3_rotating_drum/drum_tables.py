@@ -2,6 +2,7 @@
 run or sweep writes next to its .h5 file, the .h5 file's /results scalars, and the run's config
 (protobuf text format, as /metadata/config_text keeps it)."""
 import csv
+import math
 import re
 import sys
 
@@ -49,6 +50,18 @@ def runs_and_flag(args, flag, allowed, script, usage):
     if not runs:
         sys.exit(usage)
     return value, runs
+
+
+def positive_number(text, script, flag, allowed):
+    """A flag's value as a finite float > 0; anything else exits naming the script, the flag,
+    the value given and `allowed` (the allowed range in words)."""
+    try:
+        number = float(text)
+    except ValueError:
+        number = float("nan")
+    if not (number > 0.0 and math.isfinite(number)):
+        sys.exit("%s: %s=%s: allowed is %s" % (script, flag, text, allowed))
+    return number
 
 
 _TEXT_FORMAT_TOKEN = re.compile(

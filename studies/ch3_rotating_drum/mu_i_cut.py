@@ -26,7 +26,7 @@ import sys
 
 import numpy as np
 
-from drum_tables import read_csv, read_results, run_stem, runs_and_flag
+from drum_tables import positive_number, read_csv, read_results, run_stem, runs_and_flag
 
 DILUTE_INERTIAL_NUMBER = 0.3  # drum_observables.h kDiluteInertialNumber (§3.4)
 THESIS_I_0 = 0.279  # drum_observables.h kThesisI0 (§3.4)
@@ -37,14 +37,8 @@ def parse_cut(text):
     """"z_th", "z_2" or a positive depth in d̄; anything else exits naming the flag."""
     if text in CUTS:
         return text
-    try:
-        depth = float(text)
-    except ValueError:
-        depth = float("nan")
-    if not depth > 0.0:
-        sys.exit("mu_i_cut.py: --cut=%s: allowed are z_th, z_2 or a depth > 0 in mean "
-                 "diameters" % text)
-    return depth
+    return positive_number(text, "mu_i_cut.py", "--cut",
+                           "z_th, z_2 or a depth > 0 in mean diameters")
 
 
 def cut_depth(cut, layers):

@@ -128,7 +128,8 @@ class CommandLineTest(unittest.TestCase):
     def test_bad_flags_are_refused(self):
         for args, named in [(["--layers=x.h5"], "--cut=z_th|z_2"),
                             (["--cut=z_3", "x.h5"], "--cut=z_3"),
-                            (["--cut=-2", "x.h5"], "depth > 0")]:
+                            (["--cut=-2", "x.h5"], "depth > 0"),
+                            (["--cut=inf", "x.h5"], "--cut=inf")]:
             with self.assertRaises(SystemExit) as refused:
                 mu_i_cut.main(args)
             self.assertIn(named, str(refused.exception.code))

@@ -17,25 +17,18 @@ This reads the same bend off <stem>.profiles.csv by a level instead:
 It is a diagnostic beside the thesis's rule, not a replacement: the rise (degrees, default
 1.5) is a choice, and the printout gives the run's own z_2 and h_f beside it.
 """
-import math
 import sys
 
 import numpy as np
 
-from drum_tables import read_csv, read_results, run_stem, runs_and_flag
+from drum_tables import positive_number, read_csv, read_results, run_stem, runs_and_flag
 
 DEFAULT_RISE_DEG = 1.5
 
 
 def parse_rise(text):
     """The --rise value in degrees, > 0; anything else exits naming the flag."""
-    try:
-        rise = float(text)
-    except ValueError:
-        rise = float("nan")
-    if not (rise > 0.0 and math.isfinite(rise)):
-        sys.exit("z2_rise.py: --rise=%s: allowed is a number of degrees > 0" % text)
-    return rise
+    return positive_number(text, "z2_rise.py", "--rise", "a number of degrees > 0")
 
 
 def smoothed(z, delta_theta):
