@@ -113,6 +113,19 @@ sh_test(
     ] + glob(["lite_records/*"]),
 )
 
+# alpha_window.py (README "Window to window") on sampled noisy tensors with a known α, on
+# tables written by the test, and against drum_observables's α on the kept records.
+sh_test(
+    name = "alpha_window_test",
+    size = "small",
+    srcs = ["alpha_window_test.sh"],
+    data = [
+        "alpha_window.py",
+        "alpha_window_test.py",
+        "drum_tables.py",
+    ] + glob(["lite_records/*"]),
+)
+
 # mu_i_cut.py (README "The narrow walled lite fields") on profiles with a known μ(I).
 sh_test(
     name = "mu_i_cut_test",
