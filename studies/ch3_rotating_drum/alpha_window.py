@@ -97,7 +97,7 @@ def lower_bound(window_long_s, alpha_long, window_short_s, alpha_short):
 
 def reading(run, layers):
     stem = run_stem(run)
-    return {"run": run, "window_s": read_results(run)["sample_window_s"],
+    return {"window_s": read_results(run)["sample_window_s"],
             "alpha": band_means(read_csv(stem + ".profiles.csv"), layers),
             "over_guard": boxes_over_guard(read_csv(stem + ".boxes.csv"), layers)}
 
