@@ -84,7 +84,7 @@ sh_test(
         "drum_tables.py",
         "lite_records_test.py",
         "mu_i_cut.py",
-    ] + glob(["lite_records/*"]),
+    ] + glob(["lite_records/**"]),
 )
 
 # plot_panels.py (README "Figures": Figs. 3.4(c), C.5) on grids with known cells and on the kept
@@ -123,7 +123,7 @@ sh_test(
         "alpha_window.py",
         "alpha_window_test.py",
         "drum_tables.py",
-    ] + glob(["lite_records/*"]),
+    ] + glob(["lite_records/**"]),
 )
 
 # mu_i_cut.py (README "The narrow walled lite fields") on profiles with a known μ(I).

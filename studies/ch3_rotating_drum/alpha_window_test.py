@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """alpha_window.py: its bracket on sampled noisy tensors whose true α is known, its bands against
-drum_observables's α on the kept records, and a run with block files written here."""
+drum_observables's α on the kept records, its premise on the records' kept blocks, and a run
+with block files written here."""
 import contextlib
 import csv
 import glob
@@ -16,7 +17,7 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import alpha_window  # noqa: E402
-from drum_tables import read_csv, read_results  # noqa: E402
+from drum_tables import kept_blocks, read_csv, read_results  # noqa: E402
 
 # Simple shear in the xz plane, the drum's flow: major axis at 45° between x and z.
 SHEAR_RATE_DEVIATOR = np.array([[0.0, 0.0, 0.5], [0.0, 0.0, 0.0], [0.5, 0.0, 0.0]])
@@ -108,6 +109,34 @@ class BandsOnRecordsTest(unittest.TestCase):
                 if key in results:
                     with self.subTest(record=os.path.basename(record), band=band):
                         self.assertAlmostEqual(means[band], results[key], places=9)
+
+
+class KeptBlocksTest(unittest.TestCase):
+    def test_alpha_rises_as_the_window_shortens(self):
+        """The bracket's premise: a box's α reads E|θ + σZ| with σ ∝ T^-1/2, which rises with σ,
+        so each band's α over the halves lies above the whole window's and over the quarters
+        above the halves'. A field that drifted in its window, or blocks from another run,
+        could break it."""
+        families = 0
+        for record in sorted(glob.glob(os.path.join(HERE, "lite_records", "*.h5"))):
+            blocks = kept_blocks(record)
+            if not blocks:
+                continue
+            families += 1
+            layers = read_results(record)
+            runs = [record] + [path for paths in blocks.values() for path in paths]
+            windows = alpha_window.by_window([alpha_window.reading(run, layers) for run in runs])
+            self.assertEqual(len(windows), 1 + len(blocks))
+            for band in alpha_window.BANDS:
+                with self.subTest(record=os.path.basename(record), band=band):
+                    alphas = [alpha[band] for _, alpha, _ in windows]
+                    self.assertEqual(alphas, sorted(alphas), "longest window first")
+                    self.assertEqual(len(set(alphas)), len(alphas))
+                    # The whole window is the upper bound, the engine's own scalar.
+                    low, high, _, _ = alpha_window.brackets(windows)[band]
+                    self.assertAlmostEqual(high, layers["alpha_%s_deg" % band], places=9)
+                    self.assertLess(low, high)
+        self.assertGreater(families, 0, "no lite_records/blocks")
 
 
 LAYERS = {"z_surf_diameters": 1.0, "z_th_diameters": 3.0, "z_3_diameters": 5.0}

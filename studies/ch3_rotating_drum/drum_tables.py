@@ -2,7 +2,9 @@
 run or sweep writes next to its .h5 file, the .h5 file's /results scalars, and the run's config
 (protobuf text format, as /metadata/config_text keeps it)."""
 import csv
+import glob
 import math
+import os
 import re
 import sys
 
@@ -13,6 +15,23 @@ import numpy as np
 def run_stem(run):
     """The path without its .h5, which the tables share."""
     return run[:-3] if run.endswith(".h5") else run
+
+
+BLOCK_NAME = re.compile(r"(?P<stem>.+)_b(?P<block>\d+)of(?P<blocks>\d+)\.h5$")
+
+
+def kept_blocks(record):
+    """The block re-analyses kept for a lite record (lite_records/blocks/<stem>_b<k>of<n>.h5,
+    written by `drum_reanalyse --sampling_block=k/n` from the same run file), as
+    {n: [block k = 1..n paths]}; {} when none are kept."""
+    directory, name = os.path.split(run_stem(record))
+    families = {}
+    for path in sorted(glob.glob(os.path.join(directory, "blocks", name + "_b*of*.h5"))):
+        match = BLOCK_NAME.match(os.path.basename(path))
+        if match and match.group("stem") == name:
+            families.setdefault(int(match.group("blocks")), []).append(
+                (int(match.group("block")), path))
+    return {n: [path for _, path in sorted(members)] for n, members in sorted(families.items())}
 
 
 def text(value):

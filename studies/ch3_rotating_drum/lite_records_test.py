@@ -10,7 +10,11 @@ pool. So this checks, per record:
   * the μ(I) fit that drum_observables.h step 7 made (mu_s, mu_i_slope_b, mu_1, mu_2) is what
     the record's own profiles.csv gives with that rule (mu_i_cut.py at z_th), so a table and a
     /results from two different analyses are caught;
-and then that drum_sweep pools all records (it reads the same files a user would pass it) with
+The block re-analyses kept beside some records (lite_records/blocks/: halves and quarters of the
+window, for "Window to window" and alpha_window.py) are checked to be parts of their record: the
+same run file and config, blocks 1..n all there, their frames adding up to the record's, and
+their μ(I) fits from their own tables too.
+Then this checks that drum_sweep pools all records (it reads the same files a user would pass it) with
 each one's wall friction read from its own config, and that the README's grid of the 30 fields
 names every record.
 """
@@ -28,9 +32,10 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import mu_i_cut  # noqa: E402
-from drum_tables import read_csv, read_results, run_stem  # noqa: E402
+from drum_tables import BLOCK_NAME, kept_blocks, read_csv, read_results, run_stem, text  # noqa: E402
 
 RECORDS = sorted(glob.glob(os.path.join(HERE, "lite_records", "*.h5")))
+BLOCKS = sorted(glob.glob(os.path.join(HERE, "lite_records", "blocks", "*.h5")))
 NEEDED = ("paper_speed_deg_per_s", "surface_angle_deg", "z_surf_diameters", "z_2_diameters",
           "z_th_diameters", "delta_theta_plateau_deg", "mu_s", "mu_i_slope_b")
 # profiles.csv keeps every double to 17 digits, so a refit from it gives the run's own fit to
@@ -43,7 +48,7 @@ class LiteRecordsTest(unittest.TestCase):
         self.assertTrue(RECORDS, "no lite_records/*.h5")
 
     def test_each_record_is_complete_and_frame_less(self):
-        for record in RECORDS:
+        for record in RECORDS + BLOCKS:
             with self.subTest(record=os.path.basename(record)):
                 results = read_results(record)
                 for name in NEEDED:
@@ -55,7 +60,7 @@ class LiteRecordsTest(unittest.TestCase):
                     self.assertTrue(os.path.exists(run_stem(record) + "." + table), table)
 
     def test_each_records_fit_comes_from_its_own_profile_table(self):
-        for record in RECORDS:
+        for record in RECORDS + BLOCKS:
             with self.subTest(record=os.path.basename(record)):
                 results = read_results(record)
                 profiles = read_csv(run_stem(record) + ".profiles.csv")
@@ -66,6 +71,32 @@ class LiteRecordsTest(unittest.TestCase):
                                     ("mu_2", "mu_2")):
                     self.assertAlmostEqual(fits[fit][0], results[scalar],
                                            delta=FIT_TOLERANCE, msg=scalar)
+
+    def test_each_block_is_a_part_of_its_record(self):
+        def provenance(run):
+            with h5py.File(run, "r") as f:
+                extra = f["metadata"]["extra"]
+                return (text(f["metadata"]["config_text"][()]),
+                        text(extra["reanalysed_from"][()]),
+                        text(extra["sampling_block"][()]) if "sampling_block" in extra else None)
+
+        for record in RECORDS:
+            config, source, block = provenance(record)
+            self.assertIsNone(block, record)
+            for blocks, paths in kept_blocks(record).items():
+                with self.subTest(record=os.path.basename(record), blocks=blocks):
+                    self.assertEqual(len(paths), blocks)
+                    frames = 0.0
+                    for k, path in enumerate(paths, start=1):
+                        self.assertEqual(provenance(path), (config, source, f"{k}/{blocks}"))
+                        frames += read_results(path)["sample_frames"]
+                    # drum_reanalyse splits the frames, so the blocks hold each frame once.
+                    self.assertEqual(frames, read_results(record)["sample_frames"])
+        # Every kept block belongs to a record's complete family.
+        self.assertEqual(sum(len(p) for r in RECORDS for p in kept_blocks(r).values()),
+                         len(BLOCKS))
+        for path in BLOCKS:
+            self.assertIsNotNone(BLOCK_NAME.match(os.path.basename(path)), path)
 
     def test_drum_sweep_pools_every_record(self):
         sweep = os.environ["DRUM_SWEEP"]
