@@ -19,6 +19,8 @@ sys.path.insert(0, HERE)
 import alpha_window  # noqa: E402
 from drum_tables import kept_blocks, read_csv, read_results  # noqa: E402
 
+RECORDS = sorted(glob.glob(os.path.join(HERE, "lite_records", "*.h5")))
+
 # Simple shear in the xz plane, the drum's flow: major axis at 45° between x and z.
 SHEAR_RATE_DEVIATOR = np.array([[0.0, 0.0, 0.5], [0.0, 0.0, 0.0], [0.5, 0.0, 0.0]])
 
@@ -100,9 +102,8 @@ class LineTest(unittest.TestCase):
 
 class BandsOnRecordsTest(unittest.TestCase):
     def test_bands_repeat_drum_observables_alpha(self):
-        records = sorted(glob.glob(os.path.join(HERE, "lite_records", "*.h5")))
-        self.assertTrue(records)
-        for record in records:
+        self.assertTrue(RECORDS)
+        for record in RECORDS:
             results = read_results(record)
             means = alpha_window.band_means(read_csv(record[:-3] + ".profiles.csv"), results)
             for band, key in (("flowing", "alpha_flowing_deg"), ("creep", "alpha_creep_deg")):
@@ -118,7 +119,7 @@ class KeptBlocksTest(unittest.TestCase):
         above the halves'. A field that drifted in its window, or blocks from another run,
         could break it."""
         families = 0
-        for record in sorted(glob.glob(os.path.join(HERE, "lite_records", "*.h5"))):
+        for record in RECORDS:
             blocks = kept_blocks(record)
             if not blocks:
                 continue

@@ -32,7 +32,7 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import mu_i_cut  # noqa: E402
-from drum_tables import BLOCK_NAME, kept_blocks, read_csv, read_results, run_stem, text  # noqa: E402
+from drum_tables import kept_blocks, read_csv, read_results, run_stem, text  # noqa: E402
 
 RECORDS = sorted(glob.glob(os.path.join(HERE, "lite_records", "*.h5")))
 BLOCKS = sorted(glob.glob(os.path.join(HERE, "lite_records", "blocks", "*.h5")))
@@ -92,11 +92,9 @@ class LiteRecordsTest(unittest.TestCase):
                         frames += read_results(path)["sample_frames"]
                     # drum_reanalyse splits the frames, so the blocks hold each frame once.
                     self.assertEqual(frames, read_results(record)["sample_frames"])
-        # Every kept block belongs to a record's complete family.
-        self.assertEqual(sum(len(p) for r in RECORDS for p in kept_blocks(r).values()),
-                         len(BLOCKS))
-        for path in BLOCKS:
-            self.assertIsNotNone(BLOCK_NAME.match(os.path.basename(path)), path)
+        # Every kept block belongs to a record's complete family, and no family is found twice.
+        families = [p for r in RECORDS for paths in kept_blocks(r).values() for p in paths]
+        self.assertEqual(sorted(families), BLOCKS)
 
     def test_drum_sweep_pools_every_record(self):
         sweep = os.environ["DRUM_SWEEP"]
