@@ -80,10 +80,12 @@ class LiteRecordsTest(unittest.TestCase):
                         text(extra["reanalysed_from"][()]),
                         text(extra["sampling_block"][()]) if "sampling_block" in extra else None)
 
+        block_paths = []
         for record in RECORDS:
             config, source, block = provenance(record)
             self.assertIsNone(block, record)
             for blocks, paths in kept_blocks(record).items():
+                block_paths.extend(paths)
                 with self.subTest(record=os.path.basename(record), blocks=blocks):
                     self.assertEqual(len(paths), blocks)
                     frames = 0.0
@@ -92,9 +94,9 @@ class LiteRecordsTest(unittest.TestCase):
                         frames += read_results(path)["sample_frames"]
                     # drum_reanalyse splits the frames, so the blocks hold each frame once.
                     self.assertEqual(frames, read_results(record)["sample_frames"])
-        # Every kept block belongs to a record's complete family, and no family is found twice.
-        families = [p for r in RECORDS for paths in kept_blocks(r).values() for p in paths]
-        self.assertEqual(sorted(families), BLOCKS)
+        # Every kept block belongs to a record's complete family, and no block path is found
+        # twice (a list, not a set, so a duplicate makes the two differ).
+        self.assertEqual(sorted(block_paths), BLOCKS)
 
     def test_drum_sweep_pools_every_record(self):
         sweep = os.environ["DRUM_SWEEP"]
