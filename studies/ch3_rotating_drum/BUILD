@@ -84,6 +84,7 @@ sh_test(
         "drum_tables.py",
         "lite_records_test.py",
         "mu_i_cut.py",
+        "z2_rise.py",
     ] + glob(["lite_records/**"]),
 )
 

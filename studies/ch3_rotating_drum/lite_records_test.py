@@ -15,8 +15,9 @@ window, for "Window to window" and alpha_window.py) are checked to be parts of t
 same run file and config, blocks 1..n all there, their frames adding up to the record's, and
 their μ(I) fits from their own tables too.
 Then this checks that drum_sweep pools all records (it reads the same files a user would pass it) with
-each one's wall friction read from its own config, and that the README's grid of the 30 fields
-names every record.
+each one's wall friction read from its own config, that z2_rise.py's speed series groups them
+into the sweep's cases and fits the sweep's h_f slopes, and that the README's grid of the 30
+fields names every record.
 """
 import glob
 import os
@@ -32,6 +33,7 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import mu_i_cut  # noqa: E402
+import z2_rise  # noqa: E402
 from drum_tables import kept_blocks, read_csv, read_results, run_stem, text  # noqa: E402
 
 RECORDS = sorted(glob.glob(os.path.join(HERE, "lite_records", "*.h5")))
@@ -112,6 +114,24 @@ class LiteRecordsTest(unittest.TestCase):
             for record, mu_w in zip(RECORDS, members["wall_friction"]):
                 match = re.search(r"_mu(\d+\.\d+)_", os.path.basename(record))
                 self.assertEqual(mu_w, float(match.group(1)) if match else 0.4, record)
+            # z2_rise.py's speed series groups the records as the sweep does, and its line
+            # through the fit's h_f is the sweep's h_f slope.
+            with h5py.File(prefix + ".h5", "r") as f:
+                extra = f["metadata"]["extra"]
+                case_index = {text(extra[key][()]): int(key[len("case_"):])
+                              for key in extra if key.startswith("case_")}
+                case_labels = [text(extra["case_%d" % k][()]) for k in members["case"].astype(int)]
+                sweep = {key: float(f["results"][key][()]) for key in f["results"]}
+            self.assertEqual(case_labels, [z2_rise.case_label(r) for r in RECORDS])
+            series = z2_rise.speed_series(
+                [z2_rise.series_point(r, z2_rise.read_run(r, 1.5)) for r in RECORDS])
+            self.assertIn("drum_w21_mu0.4_lite", series)
+            for case, (_, _, _, (fit_slope, fit_error)) in series.items():
+                with self.subTest(case=case):
+                    key = "case%d_h_f_diameters_per_speed_decade" % case_index[case]
+                    self.assertAlmostEqual(fit_slope, sweep[key], delta=1e-9)
+                    if not np.isnan(fit_error):
+                        self.assertAlmostEqual(fit_error, sweep[key + "_error"], delta=1e-9)
 
     def test_readme_grid_names_every_record(self):
         """The README's grid of the 30 fields ("Not done yet") says "record" exactly where

@@ -16,7 +16,15 @@ This reads the same bend off <stem>.profiles.csv by a level instead:
     interpolated linearly between the two rows around it; h_f by rise = z_2 − z_surf.
 It is a diagnostic beside the thesis's rule, not a replacement: the rise (degrees, default
 1.5) is a choice, and the printout gives the run's own z_2 and h_f beside it.
+
+Then, for every case with three or more of the given runs at two or more thesis speeds (the
+sweep's rule), h_f by rise against log₁₀ of the thesis speed (Fig. 3.5(b)) as a least-squares
+line, every run a point, with the fit's h_f slope beside it. A case is named as `drum_sweep` names it (the file's stem without its
+`_w<speed>` and `_seed<N>` parts), so the fit's slope is the sweep's
+`case<k>_h_f_diameters_per_speed_decade` over the same runs.
 """
+import os
+import re
 import sys
 
 import numpy as np
@@ -56,20 +64,79 @@ def rise_depth(z, delta_theta, z_surf, z_th, rise):
     return float("nan"), float(floor)
 
 
+_SPEED_PART = re.compile(r"_w[0-9]+\.[0-9]+(?=_|$)")
+_SEED_PART = re.compile(r"_seed[0-9]+(?=_|$)")
+
+
+def case_label(run):
+    """drum_sweep's case of a run (DrumSweepCaseLabel): its stem without the first speed part
+    `_w<digits>.<digits>` and then the first seed part `_seed<digits>`, each followed by `_` or
+    the end."""
+    stem = os.path.basename(run_stem(run))
+    return _SEED_PART.sub("", _SPEED_PART.sub("", stem, count=1), count=1)
+
+
+def slope_per_decade(speeds, values):
+    """(slope of values against log₁₀ speed, its standard error): ordinary least squares, every
+    point one weight, at least three points at two or more speeds."""
+    x = np.log10(np.asarray(speeds, float))
+    y = np.asarray(values, float)
+    dx = x - x.mean()
+    sxx = float(np.dot(dx, dx))
+    slope = float(np.dot(dx, y - y.mean())) / sxx
+    residual = y - y.mean() - slope * dx
+    return slope, float(np.sqrt(np.dot(residual, residual) / (x.size - 2) / sxx))
+
+
+def speed_series(readings):
+    """{case: (runs, speeds, rise slope and error, fit slope and error)} for the cases with at
+    least three runs at two or more thesis speeds, as drum_sweep fits its speed slopes; readings
+    are (run, thesis speed, h_f by rise, fit's h_f)."""
+    cases = {}
+    for run, speed, h_f_rise, h_f_fit in readings:
+        cases.setdefault(case_label(run), []).append((speed, h_f_rise, h_f_fit))
+    series = {}
+    for case, points in sorted(cases.items()):
+        speeds = [p[0] for p in points]
+        if len(points) < 3 or len(set(speeds)) < 2 or not all(np.isfinite(p[1]) for p in points):
+            continue
+        series[case] = (len(points), len(set(speeds)),
+                        slope_per_decade(speeds, [p[1] for p in points]),
+                        slope_per_decade(speeds, [p[2] for p in points]))
+    return series
+
+
+def read_run(run, rise):
+    """A run's (thesis speed, z_surf, fit's z_2, z_th, z_2 by rise, plateau floor)."""
+    results = read_results(run)
+    profiles = read_csv(run_stem(run) + ".profiles.csv")
+    z_surf, z_th = results["z_surf_diameters"], results["z_th_diameters"]
+    z_2_rise, floor = rise_depth(profiles["z_over_d"], profiles["delta_theta_deg"], z_surf, z_th,
+                                 rise)
+    return (results["paper_speed_deg_per_s"], z_surf, results["z_2_diameters"], z_th, z_2_rise,
+            floor)
+
+
+def series_point(run, row):
+    """The (run, thesis speed, h_f by rise, fit's h_f) that speed_series takes, from read_run."""
+    speed, z_surf, z_2, _, z_2_rise, _ = row
+    return run, speed, z_2_rise - z_surf, z_2 - z_surf
+
+
 def main(argv):
     usage = __doc__
     rise_text, runs = runs_and_flag(argv, "--rise", "--rise=<degrees>", "z2_rise.py", usage)
     rise = DEFAULT_RISE_DEG if rise_text is None else parse_rise(rise_text)
-    for run in runs:
-        results = read_results(run)
-        profiles = read_csv(run_stem(run) + ".profiles.csv")
-        z_surf, z_2, z_th = (results["z_surf_diameters"], results["z_2_diameters"],
-                             results["z_th_diameters"])
-        z_2_rise, floor = rise_depth(profiles["z_over_d"], profiles["delta_theta_deg"], z_surf,
-                                     z_th, rise)
+    rows = [(run, read_run(run, rise)) for run in runs]
+    for run, (_, z_surf, z_2, z_th, z_2_rise, floor) in rows:
         print("%s: plateau floor %.2f deg; z_2 by a %.2f deg rise %.2f d (h_f %.2f d); "
               "fit's z_2 %.2f d (h_f %.2f d); z_th %.2f d"
               % (run, floor, rise, z_2_rise, z_2_rise - z_surf, z_2, z_2 - z_surf, z_th))
+    series = speed_series([series_point(run, row) for run, row in rows])
+    for case, (count, speeds, rise_line, fit_line) in series.items():
+        print("%s: h_f by a %.2f deg rise %+.2f +- %.2f d per decade of thesis speed (fit's h_f "
+              "%+.2f +- %.2f), %d runs at %d speeds"
+              % ((case, rise) + rise_line + fit_line + (count, speeds)))
 
 
 if __name__ == "__main__":

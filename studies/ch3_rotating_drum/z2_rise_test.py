@@ -70,6 +70,50 @@ class RiseDepthTest(unittest.TestCase):
                 z2_rise.parse_rise(text)
             self.assertIn("--rise=%s" % text, str(refused.exception))
 
+    def test_slope_per_decade_in_closed_form(self):
+        # Speeds 1, 10, 100: x = 0, 1, 2. On y = 3 + 2x the line is exact (error 0); on y = 0,
+        # 1, 3 the slope is Σ dx dy / Σ dx² = 3 / 2, the residuals 1/6, −1/3, 1/6, and the
+        # error √(SSR / (n − 2) / Σ dx²) = √((1/6) / 1 / 2) = √(1/12).
+        slope, error = z2_rise.slope_per_decade([1.0, 10.0, 100.0], [3.0, 5.0, 7.0])
+        self.assertAlmostEqual(slope, 2.0, places=12)
+        self.assertAlmostEqual(error, 0.0, places=12)
+        slope, error = z2_rise.slope_per_decade([1.0, 10.0, 100.0], [0.0, 1.0, 3.0])
+        self.assertAlmostEqual(slope, 1.5, places=12)
+        self.assertAlmostEqual(error, (1.0 / 12.0) ** 0.5, places=12)
+
+    def test_case_label_is_drum_sweeps(self):
+        # drum_sweep_test's CaseLabelDropsOnlyTheSpeedAndTheSeed cases, as paths of run files.
+        for stem, case in (
+                ("drum_periodic_w33.69_ci", "drum_periodic_ci"),
+                ("drum_w21_mu0.4_w02.59_lite", "drum_w21_mu0.4_lite"),
+                ("drum_w10_mu0.4_w67.38", "drum_w10_mu0.4"),
+                ("column_collapse", "column_collapse"),
+                ("drum_w21_mu0.4_mur0.05_w02.59_lite", "drum_w21_mu0.4_mur0.05_lite"),
+                ("drum_w10_mu0.4_w67.", "drum_w10_mu0.4_w67."),
+                ("drum_periodic_w67.38_lite_seed2", "drum_periodic_lite"),
+                ("drum_periodic_w67.38_seed12_lite", "drum_periodic_lite"),
+                ("drum_periodic_w67.38_lite_seed", "drum_periodic_lite_seed"),
+                ("drum_periodic_w67.38_lite_seedless", "drum_periodic_lite_seedless")):
+            with self.subTest(stem=stem):
+                self.assertEqual(z2_rise.case_label("/some/dir/%s.h5" % stem), case)
+
+    def test_speed_series_groups_cases_and_skips_one_speed(self):
+        # Case a: h_f by rise 9, 10, 11 d̄ at 1, 10, 100 °/s (1 d̄ per decade), the fit's 8, 10,
+        # 12; its seed copy at 10 °/s joins it. Case b has three runs at one speed and case c
+        # two speeds but two runs, as few as drum_sweep fits: both are left out.
+        readings = [("a_w1.0_lite.h5", 1.0, 9.0, 8.0), ("a_w10.0_lite.h5", 10.0, 10.0, 10.0),
+                    ("a_w10.0_lite_seed2.h5", 10.0, 10.0, 10.0),
+                    ("a_w100.0_lite.h5", 100.0, 11.0, 12.0)]
+        readings += [("b_w10.0_lite_seed%d.h5" % k, 10.0, 5.0, 5.0) for k in (1, 2, 3)]
+        readings += [("c_w1.0.h5", 1.0, 5.0, 5.0), ("c_w10.0.h5", 10.0, 6.0, 6.0)]
+        series = z2_rise.speed_series(readings)
+        self.assertEqual(list(series), ["a_lite"])
+        count, speeds, (rise_slope, rise_error), (fit_slope, _) = series["a_lite"]
+        self.assertEqual((count, speeds), (4, 3))
+        self.assertAlmostEqual(rise_slope, 1.0, places=12)
+        self.assertAlmostEqual(rise_error, 0.0, places=12)
+        self.assertAlmostEqual(fit_slope, 2.0, places=12)
+
     def test_prints_every_kept_record(self):
         records = sorted(glob.glob(os.path.join(HERE, "lite_records", "*.h5")))
         self.assertTrue(records)
@@ -77,9 +121,14 @@ class RiseDepthTest(unittest.TestCase):
         with contextlib.redirect_stdout(out):
             z2_rise.main(records)
         lines = out.getvalue().splitlines()
-        self.assertEqual(len(lines), len(records))
-        for line in lines:
+        series = z2_rise.speed_series(
+            [z2_rise.series_point(r, z2_rise.read_run(r, 1.5)) for r in records])
+        self.assertIn("drum_w21_mu0.4_lite", series)
+        self.assertEqual(len(lines), len(records) + len(series))
+        for line in lines[:len(records)]:
             self.assertRegex(line, r"z_2 by a 1\.50 deg rise \d+\.\d\d d")
+        for line in lines[len(records):]:
+            self.assertRegex(line, r"h_f by a 1\.50 deg rise [+-]\d+\.\d\d.* per decade")
 
 
 if __name__ == "__main__":
