@@ -22,6 +22,7 @@ cc_library(
         "//analysis/region",
         "//analysis/repose:drum_surface",
         "//analysis/table",
+        "//analysis/voronoi",
         "//granular/common:constants",
         "//granular/io:snapshot",
         "//granular/sim:study_runner",
@@ -101,6 +102,18 @@ sh_test(
     ] + glob(["lite_records/*"]),
 )
 
+# phi_i.py (README "φ(I)") on profiles with a known log-linear φ(I) and on the kept records.
+sh_test(
+    name = "phi_i_test",
+    size = "small",
+    srcs = ["phi_i_test.sh"],
+    data = [
+        "drum_tables.py",
+        "phi_i.py",
+        "phi_i_test.py",
+    ] + glob(["lite_records/*"]),
+)
+
 # z2_rise.py (README "Window to window") on δθ ramps with a known rise depth and on the kept
 # records.
 sh_test(
@@ -143,10 +156,14 @@ cc_test(
     name = "drum_observables_test",
     size = "small",
     srcs = ["drum_observables_test.cc"],
-    data = ["configs/drum_periodic_w33.69_ci.pbtxt"],
+    data = [
+        "configs/drum_periodic_w33.69_ci.pbtxt",
+        "configs/drum_w10_mu0.4_w33.69_ci.pbtxt",
+    ],
     deps = [
         ":drum_observables",
         "//analysis/coarse_grain",
+        "//analysis/voronoi",
         "//granular/common:constants",
         "//granular/io:snapshot",
         "//granular/sim:study_config",

@@ -25,7 +25,8 @@
 //  5. Coarse-grained fields on the §3.3 grid (analysis/coarse_grain): x from grid_x_first to
 //     grid_x_last, z from −grid_depth_above_axis to grid_max_depth (all in d̄, step d̄), boxes
 //     L_xz × box_length_y × L_xz with L_xz = box_length_xz_diameters (optional, default 2 d̄ as
-//     §3.3; allowed 0.5-5 d̄); drum-width averages.
+//     §3.3; allowed 0.5-5 d̄); drum-width averages. φ from radical Voronoi cells in the domain
+//     box with each non-periodic face moved in to a flat wall along it (VoronoiContainerInWalls).
 //     δθ RULE: in each box and sampling frame, the angle between the 3D major principal axes of
 //     that frame's χ^c and χ^f (analysis/fabric: MajorAxisMisalignment), averaged over the frames.
 //     This is the thesis's text read literally: θ_c, θ_f are "the major principle direction" of
@@ -139,6 +140,15 @@ absl::Status AddWholeSurface(const FrameStore& frames, int64_t first_frame,
                              analysis::DrumSurfaceOptions options, double drum_radius,
                              double angle_deg, double height_at_axis, double d,
                              DrumAnalysis* out);
+
+// Step 5's Voronoi container: the study's domain box, each non-periodic face moved in to the
+// plane wall whose normal lies along that axis and points into the box (the drum's rear plane
+// and front glass), when the wall stays put: no translation, no removal, and a rotation, if any,
+// about an axis along its normal (a plane turning about its own normal does not move). Beads
+// against a flat wall then get cells clipped by it; with the domain box alone the front-glass
+// beads' cells reached 2.5 mm past the glass, which read φ ≈ 0.25 in the narrow drum's front
+// column and lowered its width-averaged φ by 0.04 (README "φ(I)").
+analysis::VoronoiContainer VoronoiContainerInWalls(const proto::Study& study);
 
 // Fails when a required analysis parameter is missing, there are fewer than 4 sampling frames,
 // or the surface cannot be found; layer or fit failures only leave their scalars out (and set
