@@ -121,7 +121,7 @@ class LiteRecordsTest(unittest.TestCase):
                 case_index = {text(extra[key][()]): int(key[len("case_"):])
                               for key in extra if key.startswith("case_")}
                 case_labels = [text(extra["case_%d" % k][()]) for k in members["case"].astype(int)]
-                sweep = {key: float(f["results"][key][()]) for key in f["results"]}
+                sweep_results = {key: float(f["results"][key][()]) for key in f["results"]}
             self.assertEqual(case_labels, [z2_rise.case_label(r) for r in RECORDS])
             series = z2_rise.speed_series(
                 [z2_rise.series_point(r, z2_rise.read_run(r, 1.5)) for r in RECORDS])
@@ -129,9 +129,9 @@ class LiteRecordsTest(unittest.TestCase):
             for case, (_, _, _, (fit_slope, fit_error)) in series.items():
                 with self.subTest(case=case):
                     key = "case%d_h_f_diameters_per_speed_decade" % case_index[case]
-                    self.assertAlmostEqual(fit_slope, sweep[key], delta=1e-9)
+                    self.assertAlmostEqual(fit_slope, sweep_results[key], delta=1e-9)
                     if not np.isnan(fit_error):
-                        self.assertAlmostEqual(fit_error, sweep[key + "_error"], delta=1e-9)
+                        self.assertAlmostEqual(fit_error, sweep_results[key + "_error"], delta=1e-9)
 
     def test_readme_grid_names_every_record(self):
         """The README's grid of the 30 fields ("Not done yet") says "record" exactly where
