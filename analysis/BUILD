@@ -17,6 +17,7 @@ cc_binary(
         "//analysis/repose:pile_angle",
         "//analysis/stress",
         "//analysis/table",
+        "//analysis/voronoi",
         "//granular/common:constants",
         "//granular/common:status_macros",
         "//granular/io:hdf5_reader",

@@ -16,7 +16,8 @@
 //                 drum-width averages and the layer detection of analysis/layers; δθ is the
 //                 thesis's rule (3D major axes per frame, then averaged; the per-box CSV has
 //                 the flow-plane angles of the time-averaged tensors beside it), α the
-//                 misalignment of s and γ̇^d (App. C.5)
+//                 misalignment of s and γ̇^d (App. C.5); φ's Voronoi cells in the run's
+//                 domain box, or in --voronoi_min/--voronoi_max (put its faces on flat walls)
 //   wall_velocity v_yw(z) near the wall (--wall_point, --wall_normal)
 // Angles are printed in degrees; everything else in SI units. Undefined values print as "-".
 #include <cmath>
@@ -46,6 +47,7 @@
 #include "analysis/repose/pile_angle.h"
 #include "analysis/stress/stress.h"
 #include "analysis/table/table.h"
+#include "analysis/voronoi/voronoi.h"
 #include "granular/common/constants.h"
 #include "granular/common/status_macros.h"
 #include "granular/io/hdf5_reader.h"
@@ -81,6 +83,14 @@ ABSL_FLAG(double, x_first_d, -8.0, "coarse_grain: first grid x [d̄].");
 ABSL_FLAG(double, x_last_d, 9.0, "coarse_grain: last grid x [d̄].");
 ABSL_FLAG(double, max_depth_d, 100.0, "coarse_grain / wall_velocity: deepest grid z [d̄].");
 ABSL_FLAG(bool, voronoi, true, "coarse_grain: compute φ from the radical Voronoi tessellation.");
+ABSL_FLAG(std::string, voronoi_min, "",
+          "coarse_grain: low corner x,y,z [m] (world) of the Voronoi container; empty: the run's "
+          "domain box. A non-periodic face clips the cells there: put it on a flat wall (the "
+          "drum's rear plane, its front glass) so that the beads against the wall get cells "
+          "bounded by it, not reaching to the domain box beyond.");
+ABSL_FLAG(std::string, voronoi_max, "",
+          "coarse_grain: high corner x,y,z [m] (world) of the Voronoi container; empty: the "
+          "run's domain box (see --voronoi_min).");
 ABSL_FLAG(std::string, wall_point, "0,0,0", "wall_velocity: a point on the wall plane [m].");
 ABSL_FLAG(std::string, wall_normal, "1,0,0", "wall_velocity: the wall plane normal.");
 
@@ -297,6 +307,32 @@ absl::Status RunRepose(const RunReader& reader) {
   return absl::OkStatus();
 }
 
+// The Voronoi container from --voronoi_min / --voronoi_max, each corner defaulting to the
+// snapshot's domain box; the periodic flags stay the snapshot's. nullopt when neither is given.
+absl::StatusOr<std::optional<VoronoiContainer>> VoronoiContainerFromFlags(const Snapshot& first) {
+  const std::string low = absl::GetFlag(FLAGS_voronoi_min);
+  const std::string high = absl::GetFlag(FLAGS_voronoi_max);
+  if (low.empty() && high.empty()) return std::optional<VoronoiContainer>();
+  VoronoiContainer container;
+  container.min = first.domain_min;
+  container.max = first.domain_max;
+  container.periodic = {first.periodic[0], first.periodic[1], first.periodic[2]};
+  if (!low.empty()) {
+    ASSIGN_OR_RETURN(container.min, ParseVector("voronoi_min", low));
+  }
+  if (!high.empty()) {
+    ASSIGN_OR_RETURN(container.max, ParseVector("voronoi_max", high));
+  }
+  for (int axis = 0; axis < 3; ++axis) {
+    if (!(container.min[axis] < container.max[axis])) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "--voronoi_min / --voronoi_max: component ", axis, " is ", container.min[axis], " / ",
+          container.max[axis], " m; the low corner must lie below the high one on every axis"));
+    }
+  }
+  return std::optional<VoronoiContainer>(container);
+}
+
 absl::Status RunCoarseGrain(const RunReader& reader) {
   ASSIGN_OR_RETURN(const std::vector<int> frames, SelectedFrames(reader));
   ASSIGN_OR_RETURN(const Frame frame, FrameFromFlags());
@@ -309,6 +345,10 @@ absl::Status RunCoarseGrain(const RunReader& reader) {
   options.mean_diameter = d;
   options.solid_density = absl::GetFlag(FLAGS_solid_density);
   options.compute_volume_fraction = absl::GetFlag(FLAGS_voronoi);
+  if (!frames.empty()) {
+    ASSIGN_OR_RETURN(const Snapshot first, reader.ReadFrame(frames.front()));
+    ASSIGN_OR_RETURN(options.voronoi_container, VoronoiContainerFromFlags(first));
+  }
   const double omega = frame.angular_velocity_W.norm();
   if (omega > 0.0) options.drum_angular_speed = omega;
   ASSIGN_OR_RETURN(CoarseGrainAccumulator accumulator, CoarseGrainAccumulator::Create(grid, options));

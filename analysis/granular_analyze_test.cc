@@ -1,6 +1,7 @@
 // Smoke test of the CLI: write a one-frame run with RunWriter, run granular_analyze on it and
 // check the printed table. The frame is the hydrostatic set of stress_test: six contacts
 // along ±x, ±y, ±z carrying F at spacing l in a domain of volume V, so P = 2 F l / V.
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -75,6 +76,92 @@ TEST(GranularAnalyzeTest, StressOfHydrostaticFrame) {
   EXPECT_EQ(fields[2], "6");
   EXPECT_NEAR(std::stod(fields[3]), 250.0, 1e-12 * 250.0);  // round-off of 6 terms
   EXPECT_NEAR(std::stod(fields[4]), 0.0, 1e-12 * 250.0);
+}
+
+// Five layers of a simple cubic packing (1 mm spheres, spacing a = 1.25 mm) between flat walls
+// at x = 0 and x = 5a, periodic in y and z, in a domain box reaching 2.5 mm past both walls.
+// coarse_grain over boxes that hold the wall layers: with the Voronoi container on the walls
+// every cell is the cube a³, so φ = (π/6)(d/a)³ in every box; in the domain box the wall
+// layers' cells stretch to its faces and those boxes read less.
+TEST(GranularAnalyzeTest, CoarseGrainVolumeFractionInAContainerOnTheWalls) {
+  const std::string dir = std::getenv("TEST_TMPDIR");
+  const std::string run = dir + "/lattice.h5";
+  constexpr double a = 1.25e-3, d = 1e-3, margin = 2.5e-3;
+  constexpr int layers = 5, across = 8;
+  Snapshot snapshot;
+  snapshot.domain_min = Eigen::Vector3d(-margin, 0.0, 0.0);
+  snapshot.domain_max = Eigen::Vector3d(layers * a + margin, across * a, across * a);
+  snapshot.periodic[1] = snapshot.periodic[2] = true;
+  ParticleFrame& p = snapshot.particles;
+  for (int i = 0; i < layers; ++i) {
+    for (int j = 0; j < across; ++j) {
+      for (int k = 0; k < across; ++k) {
+        p.ids.push_back(static_cast<int64_t>(p.ids.size()));
+        p.positions.emplace_back((i + 0.5) * a, (j + 0.5) * a, (k + 0.5) * a);
+        p.orientations.push_back(Eigen::Quaterniond::Identity());
+        p.velocities.push_back(Eigen::Vector3d::Zero());
+        p.angular_velocities.push_back(Eigen::Vector3d::Zero());
+        p.radii.push_back(0.5 * d);
+        p.masses.push_back(1e-6);
+        p.shape_ids.push_back(-1);
+        p.material_ids.push_back(0);
+        p.is_fixed.push_back(0);
+      }
+    }
+  }
+  RunMetadata metadata;
+  metadata.study_name = "granular_analyze_test";
+  absl::StatusOr<RunWriter> writer = RunWriter::Create(run, metadata);
+  ASSERT_TRUE(writer.ok()) << writer.status();
+  ASSERT_TRUE(writer->AppendFrame(snapshot).ok());
+  ASSERT_TRUE(writer->Finish().ok());
+
+  // Frame origin mid-width at y, z = 4a; x across the walls, z "into the bed" along world z.
+  // Grid x = −2 … 2 d̄ about 2.5a: the outer boxes [0.125, 2.125] mm and [4.375, 6.375] mm hold
+  // the wall layers (centres 0.625 and 5.625 mm).
+  const std::string common = absl::StrCat(
+      "analysis/granular_analyze coarse_grain ", run, " --mean_diameter=", d,
+      " --origin=", 2.5 * a, ",", 4 * a, ",", 2 * a, " --x_axis=1,0,0 --y_axis=0,1,0",
+      " --z_axis=0,0,1 --x_first_d=-2 --x_last_d=2 --max_depth_d=2");
+  const double lattice_phi = M_PI / 6.0 * std::pow(d / a, 3);
+  for (const bool on_walls : {true, false}) {
+    const std::string csv = dir + (on_walls ? "/walls.csv" : "/domain.csv");
+    const std::string command = absl::StrCat(
+        common, on_walls ? absl::StrCat(" --voronoi_min=0,0,0 --voronoi_max=", layers * a, ",",
+                                        across * a, ",", across * a)
+                         : std::string(),
+        " --csv=", csv, " > ", dir, "/stdout.txt 2>&1");
+    ASSERT_EQ(std::system(command.c_str()), 0) << ReadAll(dir + "/stdout.txt");
+    const std::vector<std::string> lines = absl::StrSplit(ReadAll(csv), '\n', absl::SkipEmpty());
+    ASSERT_GT(lines.size(), 1u);
+    const std::vector<std::string> header = absl::StrSplit(lines[0], ',');
+    const size_t x_column = 0;
+    size_t phi_column = 0;
+    while (phi_column < header.size() && header[phi_column] != "phi") ++phi_column;
+    ASSERT_LT(phi_column, header.size()) << lines[0];
+    int outer_boxes = 0;
+    for (size_t row = 1; row < lines.size(); ++row) {
+      const std::vector<std::string> fields = absl::StrSplit(lines[row], ',');
+      const double x = std::stod(fields[x_column]);
+      const double phi = std::stod(fields[phi_column]);
+      const bool outer = std::abs(std::abs(x) - 2 * d) < 1e-9;
+      outer_boxes += outer ? 1 : 0;
+      if (on_walls || !outer) {
+        EXPECT_NEAR(phi, lattice_phi, 1e-9) << lines[row] << (on_walls ? " walls" : " domain");
+      } else {
+        // Half the outer box's particles have a 3a-long cell: φ = lattice φ · 2 / (1 + 3).
+        EXPECT_NEAR(phi, lattice_phi * 0.5, 1e-9) << lines[row];
+      }
+    }
+    EXPECT_EQ(outer_boxes, 2 * 3) << "two outer columns, three depths";
+  }
+
+  // Bad corners are refused, naming the flags.
+  const std::string command = absl::StrCat(common, " --voronoi_min=0,0,0 --voronoi_max=0,1,1 > ",
+                                           dir, "/stdout.txt 2>&1");
+  EXPECT_NE(std::system(command.c_str()), 0);
+  EXPECT_NE(ReadAll(dir + "/stdout.txt").find("--voronoi_min / --voronoi_max"), std::string::npos)
+      << ReadAll(dir + "/stdout.txt");
 }
 
 }  // namespace
