@@ -24,6 +24,16 @@ std::string ReadAll(const std::string& path) {
   return text.str();
 }
 
+// A run file holding `snapshot` as its one frame.
+void WriteOneFrameRun(const std::string& run, const Snapshot& snapshot) {
+  RunMetadata metadata;
+  metadata.study_name = "granular_analyze_test";
+  absl::StatusOr<RunWriter> writer = RunWriter::Create(run, metadata);
+  ASSERT_TRUE(writer.ok()) << writer.status();
+  ASSERT_TRUE(writer->AppendFrame(snapshot).ok());
+  ASSERT_TRUE(writer->Finish().ok());
+}
+
 TEST(GranularAnalyzeTest, StressOfHydrostaticFrame) {
   const std::string dir = std::getenv("TEST_TMPDIR");
   const std::string run = dir + "/run.h5";
@@ -55,12 +65,7 @@ TEST(GranularAnalyzeTest, StressOfHydrostaticFrame) {
       c.branch_vectors.push_back(kSpacing * e);
     }
   }
-  RunMetadata metadata;
-  metadata.study_name = "granular_analyze_test";
-  absl::StatusOr<RunWriter> writer = RunWriter::Create(run, metadata);
-  ASSERT_TRUE(writer.ok()) << writer.status();
-  ASSERT_TRUE(writer->AppendFrame(snapshot).ok());
-  ASSERT_TRUE(writer->Finish().ok());
+  ASSERT_NO_FATAL_FAILURE(WriteOneFrameRun(run, snapshot));
 
   const std::string csv = dir + "/stress.csv";
   const std::string command = absl::StrCat("analysis/granular_analyze stress ", run,
@@ -109,12 +114,7 @@ TEST(GranularAnalyzeTest, CoarseGrainVolumeFractionInAContainerOnTheWalls) {
       }
     }
   }
-  RunMetadata metadata;
-  metadata.study_name = "granular_analyze_test";
-  absl::StatusOr<RunWriter> writer = RunWriter::Create(run, metadata);
-  ASSERT_TRUE(writer.ok()) << writer.status();
-  ASSERT_TRUE(writer->AppendFrame(snapshot).ok());
-  ASSERT_TRUE(writer->Finish().ok());
+  ASSERT_NO_FATAL_FAILURE(WriteOneFrameRun(run, snapshot));
 
   // Frame origin mid-width at y, z = 4a; x across the walls, z "into the bed" along world z.
   // Grid x = −2 … 2 d̄ about 2.5a: the outer boxes [0.125, 2.125] mm and [4.375, 6.375] mm hold
