@@ -122,6 +122,7 @@ sh_test(
     srcs = ["z2_rise_test.sh"],
     data = [
         "drum_tables.py",
+        "mu_i_cut.py",
         "z2_rise.py",
         "z2_rise_test.py",
     ] + glob(["lite_records/*"]),

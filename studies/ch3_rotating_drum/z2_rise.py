@@ -19,9 +19,9 @@ It is a diagnostic beside the thesis's rule, not a replacement: the rise (degree
 
 Then, for every case with three or more of the given runs at two or more thesis speeds (the
 sweep's rule), h_f by rise against log₁₀ of the thesis speed (Fig. 3.5(b)) as a least-squares
-line, every run a point, with the fit's h_f slope beside it. A case is named as `drum_sweep` names it (the file's stem without its
-`_w<speed>` and `_seed<N>` parts), so the fit's slope is the sweep's
-`case<k>_h_f_diameters_per_speed_decade` over the same runs.
+line, every run a point, with the fit's h_f slope beside it. A case is named as `drum_sweep`
+names it (the file's stem without its `_w<speed>` and `_seed<N>` parts), so the fit's slope is
+the sweep's `case<k>_h_f_diameters_per_speed_decade` over the same runs.
 """
 import os
 import re
@@ -30,6 +30,7 @@ import sys
 import numpy as np
 
 from drum_tables import positive_number, read_csv, read_results, run_stem, runs_and_flag
+from mu_i_cut import least_squares
 
 DEFAULT_RISE_DEG = 1.5
 
@@ -77,15 +78,12 @@ def case_label(run):
 
 
 def slope_per_decade(speeds, values):
-    """(slope of values against log₁₀ speed, its standard error): ordinary least squares, every
-    point one weight, at least three points at two or more speeds."""
+    """(slope of values against log₁₀ speed, its standard error): mu_i_cut's ordinary least
+    squares, every point one weight, at least three points at two or more speeds."""
     x = np.log10(np.asarray(speeds, float))
-    y = np.asarray(values, float)
-    dx = x - x.mean()
-    sxx = float(np.dot(dx, dx))
-    slope = float(np.dot(dx, y - y.mean())) / sxx
-    residual = y - y.mean() - slope * dx
-    return slope, float(np.sqrt(np.dot(residual, residual) / (x.size - 2) / sxx))
+    solution, errors = least_squares(np.column_stack([np.ones_like(x), x]),
+                                     np.asarray(values, float))
+    return float(solution[1]), float(errors[1])
 
 
 def speed_series(readings):
