@@ -90,7 +90,8 @@ ABSL_FLAG(std::string, voronoi_min, "",
           "bounded by it, not reaching to the domain box beyond.");
 ABSL_FLAG(std::string, voronoi_max, "",
           "coarse_grain: high corner x,y,z [m] (world) of the Voronoi container; empty: the "
-          "run's domain box (see --voronoi_min).");
+          "run's domain box (see --voronoi_min). On a periodic axis the two corners also set "
+          "the period the cells wrap with: give the run's domain box values on that axis.");
 ABSL_FLAG(std::string, wall_point, "0,0,0", "wall_velocity: a point on the wall plane [m].");
 ABSL_FLAG(std::string, wall_normal, "1,0,0", "wall_velocity: the wall plane normal.");
 
@@ -345,15 +346,20 @@ absl::Status RunCoarseGrain(const RunReader& reader) {
   options.mean_diameter = d;
   options.solid_density = absl::GetFlag(FLAGS_solid_density);
   options.compute_volume_fraction = absl::GetFlag(FLAGS_voronoi);
-  if (!frames.empty()) {
-    ASSIGN_OR_RETURN(const Snapshot first, reader.ReadFrame(frames.front()));
-    ASSIGN_OR_RETURN(options.voronoi_container, VoronoiContainerFromFlags(first));
-  }
   const double omega = frame.angular_velocity_W.norm();
   if (omega > 0.0) options.drum_angular_speed = omega;
+  // The container's default corners and periodic flags come from the first selected frame,
+  // which is then accumulated as read rather than read a second time.
+  std::optional<Snapshot> first;
+  if (!frames.empty()) {
+    ASSIGN_OR_RETURN(first, reader.ReadFrame(frames.front()));
+    ASSIGN_OR_RETURN(options.voronoi_container, VoronoiContainerFromFlags(*first));
+  }
   ASSIGN_OR_RETURN(CoarseGrainAccumulator accumulator, CoarseGrainAccumulator::Create(grid, options));
-  for (const int i : frames) {
-    ASSIGN_OR_RETURN(const Snapshot snapshot, reader.ReadFrame(i));
+  if (first) RETURN_IF_ERROR(accumulator.Add(*first));
+  first.reset();
+  for (size_t k = 1; k < frames.size(); ++k) {
+    ASSIGN_OR_RETURN(const Snapshot snapshot, reader.ReadFrame(frames[k]));
     RETURN_IF_ERROR(accumulator.Add(snapshot));
   }
   ASSIGN_OR_RETURN(const CoarseGrainedFields fields, accumulator.Finish());
