@@ -24,14 +24,18 @@ std::string ReadAll(const std::string& path) {
   return text.str();
 }
 
-// A run file holding `snapshot` as its one frame.
-void WriteOneFrameRun(const std::string& run, const Snapshot& snapshot) {
+// A run file holding `frames` in order.
+void WriteRun(const std::string& run, const std::vector<Snapshot>& frames) {
   RunMetadata metadata;
   metadata.study_name = "granular_analyze_test";
   absl::StatusOr<RunWriter> writer = RunWriter::Create(run, metadata);
   ASSERT_TRUE(writer.ok()) << writer.status();
-  ASSERT_TRUE(writer->AppendFrame(snapshot).ok());
+  for (const Snapshot& frame : frames) ASSERT_TRUE(writer->AppendFrame(frame).ok());
   ASSERT_TRUE(writer->Finish().ok());
+}
+
+void WriteOneFrameRun(const std::string& run, const Snapshot& snapshot) {
+  WriteRun(run, {snapshot});
 }
 
 TEST(GranularAnalyzeTest, StressOfHydrostaticFrame) {
@@ -88,11 +92,12 @@ TEST(GranularAnalyzeTest, StressOfHydrostaticFrame) {
 // coarse_grain over boxes that hold the wall layers: with the Voronoi container on the walls
 // every cell is the cube a³, so φ = (π/6)(d/a)³ in every box; in the domain box the wall
 // layers' cells stretch to its faces and those boxes read less.
-TEST(GranularAnalyzeTest, CoarseGrainVolumeFractionInAContainerOnTheWalls) {
-  const std::string dir = std::getenv("TEST_TMPDIR");
-  const std::string run = dir + "/lattice.h5";
-  constexpr double a = 1.25e-3, d = 1e-3, margin = 2.5e-3;
-  constexpr int layers = 5, across = 8;
+constexpr double kLatticeSpacing = 1.25e-3, kLatticeDiameter = 1e-3, kLatticeMargin = 2.5e-3;
+constexpr int kLatticeLayers = 5, kLatticeAcross = 8;
+
+Snapshot WallBoundedLattice() {
+  constexpr double a = kLatticeSpacing, d = kLatticeDiameter, margin = kLatticeMargin;
+  constexpr int layers = kLatticeLayers, across = kLatticeAcross;
   Snapshot snapshot;
   snapshot.domain_min = Eigen::Vector3d(-margin, 0.0, 0.0);
   snapshot.domain_max = Eigen::Vector3d(layers * a + margin, across * a, across * a);
@@ -114,15 +119,46 @@ TEST(GranularAnalyzeTest, CoarseGrainVolumeFractionInAContainerOnTheWalls) {
       }
     }
   }
-  ASSERT_NO_FATAL_FAILURE(WriteOneFrameRun(run, snapshot));
+  return snapshot;
+}
+
+// The grid of the lattice tests: frame origin mid-width at y, z = 4a; x across the walls, z
+// "into the bed" along world z; grid x = −2 … 2 d̄ about 2.5a, three depths.
+std::string LatticeCoarseGrainCommand(const std::string& run) {
+  constexpr double a = kLatticeSpacing;
+  return absl::StrCat("analysis/granular_analyze coarse_grain ", run,
+                      " --mean_diameter=", kLatticeDiameter, " --origin=", 2.5 * a, ",", 4 * a,
+                      ",", 2 * a, " --x_axis=1,0,0 --y_axis=0,1,0",
+                      " --z_axis=0,0,1 --x_first_d=-2 --x_last_d=2 --max_depth_d=2");
+}
+
+// Column `name` of a CSV table, one value per row.
+std::vector<double> CsvColumn(const std::string& csv, const std::string& name) {
+  const std::vector<std::string> lines = absl::StrSplit(ReadAll(csv), '\n', absl::SkipEmpty());
+  std::vector<double> values;
+  if (lines.empty()) return values;
+  const std::vector<std::string> header = absl::StrSplit(lines[0], ',');
+  size_t column = 0;
+  while (column < header.size() && header[column] != name) ++column;
+  if (column == header.size()) return values;
+  for (size_t row = 1; row < lines.size(); ++row) {
+    const std::vector<std::string> fields = absl::StrSplit(lines[row], ',');
+    values.push_back(std::stod(fields[column]));
+  }
+  return values;
+}
+
+TEST(GranularAnalyzeTest, CoarseGrainVolumeFractionInAContainerOnTheWalls) {
+  const std::string dir = std::getenv("TEST_TMPDIR");
+  const std::string run = dir + "/lattice.h5";
+  constexpr double a = kLatticeSpacing, d = kLatticeDiameter;
+  constexpr int layers = kLatticeLayers, across = kLatticeAcross;
+  ASSERT_NO_FATAL_FAILURE(WriteOneFrameRun(run, WallBoundedLattice()));
 
   // Frame origin mid-width at y, z = 4a; x across the walls, z "into the bed" along world z.
   // Grid x = −2 … 2 d̄ about 2.5a: the outer boxes [0.125, 2.125] mm and [4.375, 6.375] mm hold
   // the wall layers (centres 0.625 and 5.625 mm).
-  const std::string common = absl::StrCat(
-      "analysis/granular_analyze coarse_grain ", run, " --mean_diameter=", d,
-      " --origin=", 2.5 * a, ",", 4 * a, ",", 2 * a, " --x_axis=1,0,0 --y_axis=0,1,0",
-      " --z_axis=0,0,1 --x_first_d=-2 --x_last_d=2 --max_depth_d=2");
+  const std::string common = LatticeCoarseGrainCommand(run);
   const double lattice_phi = M_PI / 6.0 * std::pow(d / a, 3);
   for (const bool on_walls : {true, false}) {
     const std::string csv = dir + (on_walls ? "/walls.csv" : "/domain.csv");
@@ -132,25 +168,20 @@ TEST(GranularAnalyzeTest, CoarseGrainVolumeFractionInAContainerOnTheWalls) {
                          : std::string(),
         " --csv=", csv, " > ", dir, "/stdout.txt 2>&1");
     ASSERT_EQ(std::system(command.c_str()), 0) << ReadAll(dir + "/stdout.txt");
-    const std::vector<std::string> lines = absl::StrSplit(ReadAll(csv), '\n', absl::SkipEmpty());
-    ASSERT_GT(lines.size(), 1u);
-    const std::vector<std::string> header = absl::StrSplit(lines[0], ',');
-    const size_t x_column = 0;
-    size_t phi_column = 0;
-    while (phi_column < header.size() && header[phi_column] != "phi") ++phi_column;
-    ASSERT_LT(phi_column, header.size()) << lines[0];
+    const std::vector<double> xs = CsvColumn(csv, "x_m");
+    const std::vector<double> phis = CsvColumn(csv, "phi");
+    ASSERT_EQ(phis.size(), 5u * 3u) << ReadAll(csv);
+    ASSERT_EQ(xs.size(), phis.size());
     int outer_boxes = 0;
-    for (size_t row = 1; row < lines.size(); ++row) {
-      const std::vector<std::string> fields = absl::StrSplit(lines[row], ',');
-      const double x = std::stod(fields[x_column]);
-      const double phi = std::stod(fields[phi_column]);
-      const bool outer = std::abs(std::abs(x) - 2 * d) < 1e-9;
+    for (size_t row = 0; row < phis.size(); ++row) {
+      const bool outer = std::abs(std::abs(xs[row]) - 2 * d) < 1e-9;
       outer_boxes += outer ? 1 : 0;
       if (on_walls || !outer) {
-        EXPECT_NEAR(phi, lattice_phi, 1e-9) << lines[row] << (on_walls ? " walls" : " domain");
+        EXPECT_NEAR(phis[row], lattice_phi, 1e-9)
+            << "x " << xs[row] << (on_walls ? " walls" : " domain");
       } else {
         // Half the outer box's particles have a 3a-long cell: φ = lattice φ · 2 / (1 + 3).
-        EXPECT_NEAR(phi, lattice_phi * 0.5, 1e-9) << lines[row];
+        EXPECT_NEAR(phis[row], lattice_phi * 0.5, 1e-9) << "x " << xs[row];
       }
     }
     EXPECT_EQ(outer_boxes, 2 * 3) << "two outer columns, three depths";
@@ -162,6 +193,30 @@ TEST(GranularAnalyzeTest, CoarseGrainVolumeFractionInAContainerOnTheWalls) {
   EXPECT_NE(std::system(command.c_str()), 0);
   EXPECT_NE(ReadAll(dir + "/stdout.txt").find("--voronoi_min / --voronoi_max"), std::string::npos)
       << ReadAll(dir + "/stdout.txt");
+}
+
+// Every selected frame counts once: the lattice at rest, then moving at v along y, averages to
+// v/2 in every box (v with the first frame lost, v/3 with it read twice into the average).
+TEST(GranularAnalyzeTest, CoarseGrainAveragesEachFrameOnce) {
+  const std::string dir = std::getenv("TEST_TMPDIR");
+  const std::string run = dir + "/two_frames.h5";
+  constexpr double kSpeed = 0.2;  // [m/s]
+  Snapshot at_rest = WallBoundedLattice();
+  Snapshot moving = at_rest;
+  moving.step = 1000;
+  moving.time = 0.01;
+  for (Eigen::Vector3d& v : moving.particles.velocities) v = Eigen::Vector3d(0.0, kSpeed, 0.0);
+  ASSERT_NO_FATAL_FAILURE(WriteRun(run, {at_rest, moving}));
+  for (const std::string container : {"", " --voronoi_min=0,0,0"}) {
+    const std::string csv = dir + "/two_frames.csv";
+    const std::string command =
+        absl::StrCat(LatticeCoarseGrainCommand(run), container, " --csv=", csv, " > ", dir,
+                     "/stdout.txt 2>&1");
+    ASSERT_EQ(std::system(command.c_str()), 0) << ReadAll(dir + "/stdout.txt");
+    const std::vector<double> vy = CsvColumn(csv, "vy");
+    ASSERT_EQ(vy.size(), 5u * 3u) << ReadAll(csv);
+    for (const double value : vy) EXPECT_NEAR(value, 0.5 * kSpeed, 1e-12) << container;
+  }
 }
 
 }  // namespace
