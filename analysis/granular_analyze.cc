@@ -17,7 +17,9 @@
 //                 thesis's rule (3D major axes per frame, then averaged; the per-box CSV has
 //                 the flow-plane angles of the time-averaged tensors beside it), α the
 //                 misalignment of s and γ̇^d (App. C.5); φ's Voronoi cells in the run's
-//                 domain box, or in --voronoi_min/--voronoi_max (put its faces on flat walls)
+//                 domain box with its faces on the stationary plane walls of the config the
+//                 run stored (--voronoi_walls=false: the box alone), or in
+//                 --voronoi_min/--voronoi_max
 //   wall_velocity v_yw(z) near the wall (--wall_point, --wall_normal)
 // Angles are printed in degrees; everything else in SI units. Undefined values print as "-".
 #include <cmath>
@@ -52,6 +54,8 @@
 #include "granular/common/status_macros.h"
 #include "granular/io/hdf5_reader.h"
 #include "granular/io/snapshot.h"
+#include "granular/sim/stationary_walls.h"
+#include "granular/sim/study_config.h"
 
 ABSL_FLAG(std::string, csv, "", "Write the main table to this CSV file as well.");
 ABSL_FLAG(int, first_frame, 0, "First frame to analyse.");
@@ -74,7 +78,10 @@ ABSL_FLAG(std::string, image_up_axis, "0,0,1", "Image up axis (world).");
 ABSL_FLAG(double, image_max_depth, 0.0, "Draw only particles this close to the image plane [m]; 0: all.");
 ABSL_FLAG(std::string, origin, "0,0,0", "Analysis frame origin [m] (world): the drum centre.");
 ABSL_FLAG(std::string, x_axis, "1,0,0", "Analysis frame x axis (world): across the drum width.");
-ABSL_FLAG(std::string, y_axis, "0,1,0", "Analysis frame y axis (world): downstream, along the free surface.");
+ABSL_FLAG(std::string, y_axis, "0,-1,0",
+          "Analysis frame y axis (world): downstream, along the free surface (the default "
+          "completes the default x and z to a right-handed frame, downstream for a drum "
+          "turning about +x).");
 ABSL_FLAG(std::string, z_axis, "0,0,-1", "Analysis frame z axis (world): into the bed.");
 ABSL_FLAG(std::string, frame_angular_velocity, "0,0,0", "Frame (drum) angular velocity [rad/s] (world).");
 ABSL_FLAG(double, mean_diameter, 1.125e-3, "Mean particle diameter d̄ [m].");
@@ -85,13 +92,19 @@ ABSL_FLAG(double, max_depth_d, 100.0, "coarse_grain / wall_velocity: deepest gri
 ABSL_FLAG(bool, voronoi, true, "coarse_grain: compute φ from the radical Voronoi tessellation.");
 ABSL_FLAG(std::string, voronoi_min, "",
           "coarse_grain: low corner x,y,z [m] (world) of the Voronoi container; empty: the run's "
-          "domain box. A non-periodic face clips the cells there: put it on a flat wall (the "
-          "drum's rear plane, its front glass) so that the beads against the wall get cells "
-          "bounded by it, not reaching to the domain box beyond.");
+          "domain box (with --voronoi_walls, its faces on the run's flat walls). A non-periodic "
+          "face clips the cells there: put it on a flat wall (the drum's rear plane, its front "
+          "glass) so that the beads against the wall get cells bounded by it, not reaching to "
+          "the domain box beyond.");
 ABSL_FLAG(std::string, voronoi_max, "",
           "coarse_grain: high corner x,y,z [m] (world) of the Voronoi container; empty: the "
           "run's domain box (see --voronoi_min). On a periodic axis the two corners also set "
           "the period the cells wrap with: give the run's domain box values on that axis.");
+ABSL_FLAG(bool, voronoi_walls, true,
+          "coarse_grain, without --voronoi_min/--voronoi_max: move the domain box's "
+          "non-periodic faces in to the plane walls along them that stay put in the config the "
+          "run stored (a drum's rear plane and front glass), as the ch3 study does; false: the "
+          "domain box as it is.");
 ABSL_FLAG(std::string, wall_point, "0,0,0", "wall_velocity: a point on the wall plane [m].");
 ABSL_FLAG(std::string, wall_normal, "1,0,0", "wall_velocity: the wall plane normal.");
 
@@ -308,30 +321,66 @@ absl::Status RunRepose(const RunReader& reader) {
   return absl::OkStatus();
 }
 
-// The Voronoi container from --voronoi_min / --voronoi_max, each corner defaulting to the
-// snapshot's domain box; the periodic flags stay the snapshot's. nullopt when neither is given.
-absl::StatusOr<std::optional<VoronoiContainer>> VoronoiContainerFromFlags(const Snapshot& first) {
+std::string DescribeContainer(const VoronoiContainer& container) {
+  std::string text;
+  for (int axis = 0; axis < 3; ++axis) {
+    absl::StrAppend(&text, axis == 0 ? "" : ", ", std::string(1, char('x' + axis)), " [",
+                    container.min[axis], ", ", container.max[axis], "] m",
+                    container.periodic[axis] ? " periodic" : "");
+  }
+  return text;
+}
+
+// The Voronoi container: --voronoi_min / --voronoi_max, each corner defaulting to the first
+// frame's domain box (its periodic flags kept); without them, that box with its faces on the
+// stationary plane walls of the config the run stored (--voronoi_walls). nullopt: the domain
+// box of each frame, as the accumulator takes it by default. Prints which one is used.
+absl::StatusOr<std::optional<VoronoiContainer>> VoronoiContainerFor(const RunReader& reader,
+                                                                    const Snapshot& first) {
   const std::string low = absl::GetFlag(FLAGS_voronoi_min);
   const std::string high = absl::GetFlag(FLAGS_voronoi_max);
-  if (low.empty() && high.empty()) return std::optional<VoronoiContainer>();
-  VoronoiContainer container;
-  container.min = first.domain_min;
-  container.max = first.domain_max;
-  container.periodic = {first.periodic[0], first.periodic[1], first.periodic[2]};
-  if (!low.empty()) {
-    ASSIGN_OR_RETURN(container.min, ParseVector("voronoi_min", low));
-  }
-  if (!high.empty()) {
-    ASSIGN_OR_RETURN(container.max, ParseVector("voronoi_max", high));
-  }
-  for (int axis = 0; axis < 3; ++axis) {
-    if (!(container.min[axis] < container.max[axis])) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          "--voronoi_min / --voronoi_max: component ", axis, " is ", container.min[axis], " / ",
-          container.max[axis], " m; the low corner must lie below the high one on every axis"));
+  const VoronoiContainer box = DomainContainer(first);
+  std::optional<VoronoiContainer> chosen;
+  std::string source = "the run's domain box";
+  if (!low.empty() || !high.empty()) {
+    VoronoiContainer container = box;
+    if (!low.empty()) {
+      ASSIGN_OR_RETURN(container.min, ParseVector("voronoi_min", low));
+    }
+    if (!high.empty()) {
+      ASSIGN_OR_RETURN(container.max, ParseVector("voronoi_max", high));
+    }
+    for (int axis = 0; axis < 3; ++axis) {
+      if (!(container.min[axis] < container.max[axis])) {
+        return absl::InvalidArgumentError(absl::StrCat(
+            "--voronoi_min / --voronoi_max: component ", axis, " is ", container.min[axis],
+            " / ", container.max[axis],
+            " m; the low corner must lie below the high one on every axis"));
+      }
+    }
+    chosen = container;
+    source = "from --voronoi_min / --voronoi_max";
+  } else if (absl::GetFlag(FLAGS_voronoi_walls) && !reader.metadata().config_text.empty()) {
+    const absl::StatusOr<proto::Study> study =
+        ParseStudy(reader.metadata().config_text, "the run's config");
+    if (study.ok()) {
+      const VoronoiContainer walled = ContainerOnWallPlanes(box, StationaryPlaneWalls(*study));
+      if (walled.min != box.min || walled.max != box.max) {
+        chosen = walled;
+        source = "the run's domain box with faces on its stationary plane walls";
+      } else {
+        source = "the run's domain box (no stationary plane wall along a face)";
+      }
+    } else {
+      std::cerr << "coarse_grain: the run's stored config does not read as a Study ("
+                << study.status().message()
+                << "); the Voronoi container is the domain box: give its faces on the flat walls "
+                   "with --voronoi_min / --voronoi_max\n";
     }
   }
-  return std::optional<VoronoiContainer>(container);
+  std::cout << "Voronoi container: " << source << ", " << DescribeContainer(chosen.value_or(box))
+            << "\n";
+  return chosen;
 }
 
 absl::Status RunCoarseGrain(const RunReader& reader) {
@@ -353,7 +402,9 @@ absl::Status RunCoarseGrain(const RunReader& reader) {
   std::optional<Snapshot> first;
   if (!frames.empty()) {
     ASSIGN_OR_RETURN(first, reader.ReadFrame(frames.front()));
-    ASSIGN_OR_RETURN(options.voronoi_container, VoronoiContainerFromFlags(*first));
+    if (options.compute_volume_fraction) {
+      ASSIGN_OR_RETURN(options.voronoi_container, VoronoiContainerFor(reader, *first));
+    }
   }
   ASSIGN_OR_RETURN(CoarseGrainAccumulator accumulator, CoarseGrainAccumulator::Create(grid, options));
   if (first) RETURN_IF_ERROR(accumulator.Add(*first));

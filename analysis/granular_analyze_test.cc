@@ -24,10 +24,12 @@ std::string ReadAll(const std::string& path) {
   return text.str();
 }
 
-// A run file holding `frames` in order.
-void WriteRun(const std::string& run, const std::vector<Snapshot>& frames) {
+// A run file holding `frames` in order, and `config_text` as the config it ran.
+void WriteRun(const std::string& run, const std::vector<Snapshot>& frames,
+              const std::string& config_text = "") {
   RunMetadata metadata;
   metadata.study_name = "granular_analyze_test";
+  metadata.config_text = config_text;
   absl::StatusOr<RunWriter> writer = RunWriter::Create(run, metadata);
   ASSERT_TRUE(writer.ok()) << writer.status();
   for (const Snapshot& frame : frames) ASSERT_TRUE(writer->AppendFrame(frame).ok());
@@ -193,6 +195,69 @@ TEST(GranularAnalyzeTest, CoarseGrainVolumeFractionInAContainerOnTheWalls) {
   EXPECT_NE(std::system(command.c_str()), 0);
   EXPECT_NE(ReadAll(dir + "/stdout.txt").find("--voronoi_min / --voronoi_max"), std::string::npos)
       << ReadAll(dir + "/stdout.txt");
+}
+
+// The same lattice in a run that stored its config: a rear plane at x = 0 and a front glass at
+// x = 5a turning about its own normal (as the drum's does) put the container's x faces on the
+// walls without any corner given; --voronoi_walls=false, or a config that does not read as a
+// Study, leave the domain box and the wall layers' boxes read half the lattice's φ.
+TEST(GranularAnalyzeTest, CoarseGrainPutsTheVoronoiContainerOnTheRunsFlatWalls) {
+  const std::string dir = std::getenv("TEST_TMPDIR");
+  constexpr double a = kLatticeSpacing, d = kLatticeDiameter;
+  const std::string walls = absl::StrCat(
+      "domain { min_m { x: ", -kLatticeMargin, " } max_m { x: ",
+      kLatticeLayers * a + kLatticeMargin, " y: ", kLatticeAcross * a, " z: ", kLatticeAcross * a,
+      " } periodic_y: true periodic_z: true }\n",
+      "walls { name: \"rear\" plane { normal { x: 1 } } }\n",
+      "walls { name: \"front\" plane { point_m { x: ", kLatticeLayers * a,
+      " } normal { x: -1 } } rotation { axis { x: 1 } angular_speed_deg_per_s: 14 } }\n");
+  const std::string walled_run = dir + "/walled.h5", garbled_run = dir + "/garbled.h5";
+  ASSERT_NO_FATAL_FAILURE(WriteRun(walled_run, {WallBoundedLattice()}, walls));
+  ASSERT_NO_FATAL_FAILURE(WriteRun(garbled_run, {WallBoundedLattice()}, "walls { plane {"));
+  const double lattice_phi = M_PI / 6.0 * std::pow(d / a, 3);
+  struct Case {
+    std::string run, flags, says;
+    bool on_walls;
+  };
+  const std::vector<Case> cases = {
+      {walled_run, "", "faces on its stationary plane walls", true},
+      {walled_run, " --voronoi_walls=false", "the run's domain box, x [-0.0025", false},
+      {garbled_run, "", "does not read as a Study", false}};
+  for (const Case& c : cases) {
+    const std::string csv = dir + "/walled.csv";
+    const std::string command = absl::StrCat(LatticeCoarseGrainCommand(c.run), c.flags,
+                                             " --csv=", csv, " > ", dir, "/stdout.txt 2>&1");
+    ASSERT_EQ(std::system(command.c_str()), 0) << ReadAll(dir + "/stdout.txt");
+    const std::string printed = ReadAll(dir + "/stdout.txt");
+    EXPECT_NE(printed.find(c.says), std::string::npos) << printed;
+    const std::vector<double> xs = CsvColumn(csv, "x_m");
+    const std::vector<double> phis = CsvColumn(csv, "phi");
+    ASSERT_EQ(phis.size(), 5u * 3u) << ReadAll(csv);
+    for (size_t row = 0; row < phis.size(); ++row) {
+      const bool outer = std::abs(std::abs(xs[row]) - 2 * d) < 1e-9;
+      EXPECT_NEAR(phis[row], lattice_phi * (outer && !c.on_walls ? 0.5 : 1.0), 1e-9)
+          << c.run << c.flags << " x " << xs[row];
+    }
+  }
+}
+
+// The default frame axes make a right-handed frame (they once did not, and every command that
+// takes a frame refused to run on them): coarse_grain with only the origin given, at the top of
+// the lattice, reads the lattice's φ in its inner boxes.
+TEST(GranularAnalyzeTest, CoarseGrainRunsOnTheDefaultFrameAxes) {
+  const std::string dir = std::getenv("TEST_TMPDIR");
+  const std::string run = dir + "/default_axes.h5";
+  constexpr double a = kLatticeSpacing, d = kLatticeDiameter;
+  ASSERT_NO_FATAL_FAILURE(WriteOneFrameRun(run, WallBoundedLattice()));
+  const std::string csv = dir + "/default_axes.csv";
+  const std::string command = absl::StrCat(
+      "analysis/granular_analyze coarse_grain ", run, " --mean_diameter=", d, " --origin=",
+      2.5 * a, ",", 4 * a, ",", 6 * a, " --x_first_d=-1 --x_last_d=1 --max_depth_d=3 --csv=", csv,
+      " > ", dir, "/stdout.txt 2>&1");
+  ASSERT_EQ(std::system(command.c_str()), 0) << ReadAll(dir + "/stdout.txt");
+  const std::vector<double> phis = CsvColumn(csv, "phi");
+  ASSERT_FALSE(phis.empty()) << ReadAll(csv);
+  for (const double phi : phis) EXPECT_NEAR(phi, M_PI / 6.0 * std::pow(d / a, 3), 1e-9);
 }
 
 // Every selected frame counts once: the lattice at rest, then moving at v along y, averages to

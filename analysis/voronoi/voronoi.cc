@@ -84,18 +84,39 @@ absl::StatusOr<std::vector<std::optional<double>>> RadicalVoronoiCellMeasures(
   return measures;
 }
 
+VoronoiContainer DomainContainer(const Snapshot& snapshot) {
+  VoronoiContainer box;
+  box.min = snapshot.domain_min;
+  box.max = snapshot.domain_max;
+  box.periodic = {snapshot.periodic[0], snapshot.periodic[1], snapshot.periodic[2]};
+  return box;
+}
+
+VoronoiContainer ContainerOnWallPlanes(VoronoiContainer box,
+                                       const std::vector<Eigen::Hyperplane<double, 3>>& walls) {
+  constexpr double kAlong = 1.0 - 1e-9;
+  for (const Eigen::Hyperplane<double, 3>& wall : walls) {
+    const Eigen::Vector3d n = wall.normal();
+    for (int a = 0; a < 3; ++a) {
+      if (box.periodic[a] || std::abs(n[a]) < kAlong) continue;
+      // n ≈ ±e_a, so the plane n·x + offset = 0 crosses axis a at −offset / n_a.
+      const double position = -wall.offset() / n[a];
+      if (position <= box.min[a] || position >= box.max[a]) continue;
+      if (n[a] > 0.0) {
+        box.min[a] = position;
+      } else {
+        box.max[a] = position;
+      }
+    }
+  }
+  return box;
+}
+
 absl::StatusOr<std::vector<std::optional<double>>> RadicalVoronoiCellMeasures(
     const Snapshot& snapshot, const std::optional<VoronoiContainer>& container) {
   const absl::Status status = ValidateSnapshotArrays(snapshot);
   if (!status.ok()) return status;
-  VoronoiContainer box;
-  if (container.has_value()) {
-    box = *container;
-  } else {
-    box.min = snapshot.domain_min;
-    box.max = snapshot.domain_max;
-    box.periodic = {snapshot.periodic[0], snapshot.periodic[1], snapshot.periodic[2]};
-  }
+  const VoronoiContainer box = container.has_value() ? *container : DomainContainer(snapshot);
   return RadicalVoronoiCellMeasures(snapshot.particles.positions, snapshot.particles.radii, box,
                                     snapshot.dimension);
 }

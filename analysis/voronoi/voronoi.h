@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "Eigen/Core"
+#include "Eigen/Geometry"
 #include "absl/status/statusor.h"
 #include "analysis/region/region.h"
 #include "granular/io/snapshot.h"
@@ -28,6 +29,18 @@ struct VoronoiContainer {
   Eigen::Vector3d max = Eigen::Vector3d::Zero();  // [m]
   std::array<bool, 3> periodic = {false, false, false};
 };
+
+// The snapshot's domain box with its periodic flags, the container used when none is given.
+VoronoiContainer DomainContainer(const Snapshot& snapshot);
+
+// `box` with each non-periodic face moved in to a plane of `walls` whose normal lies along that
+// axis (within 1e-9) and which crosses the box: the face on the side the normal points away
+// from (particles live where it points to). Cells of the particles against a flat wall are then
+// clipped by the wall; in the box alone they reach the box face beyond it, and the regions
+// holding them read φ low. Planes across an axis, outside the box or on a periodic axis leave
+// the box as it is.
+VoronoiContainer ContainerOnWallPlanes(VoronoiContainer box,
+                                       const std::vector<Eigen::Hyperplane<double, 3>>& walls);
 
 // Radical Voronoi cell volume [m^3] (or area [m^2] when dimension == 2) of each particle;
 // absent for particles outside a non-periodic container or whose cell Voro++ could not build.

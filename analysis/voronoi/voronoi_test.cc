@@ -1,7 +1,10 @@
 #include "analysis/voronoi/voronoi.h"
 
 #include <cmath>
+#include <utility>
+#include <vector>
 
+#include "Eigen/Geometry"
 #include "granular/common/constants.h"
 #include "granular/common/rng.h"
 #include "gtest/gtest.h"
@@ -109,6 +112,68 @@ TEST(VoronoiTest, PolydisperseCellsTileThePeriodicBox) {
   double total = 0.0;
   for (const std::optional<double>& cell : cells) total += cell.value_or(0.0);
   EXPECT_NEAR(total, edge * edge * edge, kRelativeTolerance * edge * edge * edge);
+}
+
+// A simple cubic packing of 1 mm spheres, spacing a = 1.25 mm, five layers between a plane at
+// x = 0 (normal +x) and one at x = 5a (normal −x), periodic in y and z, in a box that reaches
+// 2.5 mm past both planes (as the drum configs' domain does). With the faces on the planes every
+// cell is the lattice cube a³; in the box alone the front layer's cells reach its face.
+TEST(VoronoiTest, CellsAgainstWallPlanesAreClippedByThem) {
+  const double a = 1.25e-3, d = 1e-3, margin = 2.5e-3;
+  VoronoiContainer box;
+  box.min = Eigen::Vector3d(-margin, 0.0, 0.0);
+  box.max = Eigen::Vector3d(5 * a + margin, 4 * a, 4 * a);
+  box.periodic = {false, true, true};
+  const std::vector<Eigen::Hyperplane<double, 3>> walls = {
+      {Eigen::Vector3d::UnitX(), Eigen::Vector3d::Zero()},
+      {-Eigen::Vector3d::UnitX(), Eigen::Vector3d(5 * a, 1.0, -2.0)}};
+  const VoronoiContainer walled = ContainerOnWallPlanes(box, walls);
+  EXPECT_EQ(walled.min.x(), 0.0);
+  EXPECT_EQ(walled.max.x(), 5 * a);
+  EXPECT_EQ(walled.min.tail<2>(), box.min.tail<2>());
+  EXPECT_EQ(walled.max.tail<2>(), box.max.tail<2>());
+  std::vector<Eigen::Vector3d> positions;
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 4; ++j)
+      for (int k = 0; k < 4; ++k)
+        positions.emplace_back((i + 0.5) * a, (j + 0.5) * a, (k + 0.5) * a);
+  const std::vector<double> radii(positions.size(), 0.5 * d);
+  absl::StatusOr<std::vector<std::optional<double>>> cells =
+      RadicalVoronoiCellMeasures(positions, radii, walled);
+  ASSERT_TRUE(cells.ok()) << cells.status();
+  for (size_t p = 0; p < positions.size(); ++p) {
+    ASSERT_TRUE((*cells)[p].has_value()) << p;
+    EXPECT_NEAR(*(*cells)[p], a * a * a, kRelativeTolerance * a * a * a) << p;
+  }
+  cells = RadicalVoronoiCellMeasures(positions, radii, box);
+  ASSERT_TRUE(cells.ok()) << cells.status();
+  // The front layer's cell runs from 4a (half-way to the layer behind) to the box face
+  // 5a + 2.5 mm: a + 2.5 mm = 3a long, so its φ is a third of the bed's.
+  EXPECT_NEAR(*(*cells).back(), (a + margin) * a * a, kRelativeTolerance * a * a * a);
+}
+
+TEST(VoronoiTest, OnlyPlanesAlongAnAxisInsideANonPeriodicBoxMoveItsFaces) {
+  VoronoiContainer box;
+  box.min = Eigen::Vector3d(0.0, 0.0, 0.0);
+  box.max = Eigen::Vector3d(1.0, 2.0, 3.0);
+  box.periodic = {false, true, false};
+  const auto moved = [&box](const Eigen::Vector3d& normal, const Eigen::Vector3d& point) {
+    return ContainerOnWallPlanes(box, {Eigen::Hyperplane<double, 3>(normal, point)});
+  };
+  // Along z, inside: the low face moves up (normal +z), or the high one down (normal −z).
+  EXPECT_EQ(moved(Eigen::Vector3d::UnitZ(), Eigen::Vector3d(0.5, 0.5, 0.25)).min.z(), 0.25);
+  EXPECT_EQ(moved(-Eigen::Vector3d::UnitZ(), Eigen::Vector3d(0.5, 0.5, 2.5)).max.z(), 2.5);
+  // Left as it is: a periodic axis, a tilted plane, a plane outside or on a face.
+  const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> unchanged = {
+      {Eigen::Vector3d::UnitY(), Eigen::Vector3d(0.5, 1.0, 1.0)},
+      {Eigen::Vector3d(0.0, 0.6, 0.8), Eigen::Vector3d(0.5, 1.0, 1.0)},
+      {Eigen::Vector3d::UnitX(), Eigen::Vector3d(-0.5, 1.0, 1.0)},
+      {-Eigen::Vector3d::UnitX(), Eigen::Vector3d(1.0, 1.0, 1.0)}};
+  for (const auto& [normal, point] : unchanged) {
+    const VoronoiContainer same = moved(normal, point);
+    EXPECT_EQ(same.min, box.min) << normal.transpose();
+    EXPECT_EQ(same.max, box.max) << normal.transpose();
+  }
 }
 
 TEST(VoronoiTest, ErrorsAreReported) {

@@ -60,6 +60,29 @@ cc_library(
     ],
 )
 
+# The plane walls of a study that never move (Voronoi containers of the post-processing).
+cc_library(
+    name = "stationary_walls",
+    srcs = ["stationary_walls.cc"],
+    hdrs = ["stationary_walls.h"],
+    deps = [
+        ":proto_vector",
+        "//proto:granular_cc_proto",
+        "@system_libs//:eigen",
+    ],
+)
+
+cc_test(
+    name = "stationary_walls_test",
+    size = "small",
+    srcs = ["stationary_walls_test.cc"],
+    deps = [
+        ":stationary_walls",
+        "//proto:granular_cc_proto",
+        "@system_libs//:gtest_main",
+    ],
+)
+
 # Which materials a study's sources use and a material pair's coefficients as the engine
 # resolves them (sim2real edits, drum_sweep's wall friction).
 cc_library(

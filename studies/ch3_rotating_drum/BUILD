@@ -25,6 +25,8 @@ cc_library(
         "//analysis/voronoi",
         "//granular/common:constants",
         "//granular/io:snapshot",
+        "//granular/sim:proto_vector",
+        "//granular/sim:stationary_walls",
         "//granular/sim:study_runner",
         "//proto:granular_cc_proto",
         "@system_libs//:absl",

@@ -20,6 +20,8 @@
 #include "analysis/table/table.h"
 #include "granular/common/constants.h"
 #include "granular/common/status_macros.h"
+#include "granular/sim/proto_vector.h"
+#include "granular/sim/stationary_walls.h"
 
 namespace granular {
 namespace {
@@ -186,37 +188,11 @@ void AddMuIFitScalars(const std::vector<double>& inertial_number,
 
 analysis::VoronoiContainer VoronoiContainerInWalls(const proto::Study& study) {
   const proto::Domain& domain = study.domain();
-  analysis::VoronoiContainer container;
-  container.min = Eigen::Vector3d(domain.min_m().x(), domain.min_m().y(), domain.min_m().z());
-  container.max = Eigen::Vector3d(domain.max_m().x(), domain.max_m().y(), domain.max_m().z());
-  container.periodic = {domain.periodic_x(), domain.periodic_y(), domain.periodic_z()};
-  // Normals are unit vectors on input; a component this close to ±1 is "along the axis".
-  constexpr double kAlong = 1.0 - 1e-9;
-  for (const proto::Wall& wall : study.walls()) {
-    if (!wall.has_plane() || wall.has_translation() || wall.remove_at_time_s() > 0.0) continue;
-    const Eigen::Vector3d normal(wall.plane().normal().x(), wall.plane().normal().y(),
-                                 wall.plane().normal().z());
-    if (!(normal.norm() > 0.0)) continue;
-    const Eigen::Vector3d n = normal.normalized();
-    if (wall.has_rotation() && wall.rotation().angular_speed_deg_per_s() != 0.0) {
-      const Eigen::Vector3d axis(wall.rotation().axis().x(), wall.rotation().axis().y(),
-                                 wall.rotation().axis().z());
-      if (!(axis.norm() > 0.0) || std::abs(axis.normalized().dot(n)) < kAlong) continue;
-    }
-    const Eigen::Vector3d point(wall.plane().point_m().x(), wall.plane().point_m().y(),
-                                wall.plane().point_m().z());
-    for (int a = 0; a < 3; ++a) {
-      if (container.periodic[a] || std::abs(n[a]) < kAlong) continue;
-      if (point[a] <= container.min[a] || point[a] >= container.max[a]) continue;
-      // The beads live on the side the normal points to.
-      if (n[a] > 0.0) {
-        container.min[a] = point[a];
-      } else {
-        container.max[a] = point[a];
-      }
-    }
-  }
-  return container;
+  analysis::VoronoiContainer box;
+  box.min = ToEigen(domain.min_m());
+  box.max = ToEigen(domain.max_m());
+  box.periodic = {domain.periodic_x(), domain.periodic_y(), domain.periodic_z()};
+  return analysis::ContainerOnWallPlanes(box, StationaryPlaneWalls(study));
 }
 
 absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const RunRecord& record) {

@@ -143,8 +143,8 @@ absl::Status AddWholeSurface(const FrameStore& frames, int64_t first_frame,
 
 // Step 5's Voronoi container: the study's domain box, each non-periodic face moved in to the
 // plane wall whose normal lies along that axis and points into the box (the drum's rear plane
-// and front glass), when the wall stays put: no translation, no removal, and a rotation, if any,
-// about an axis along its normal (a plane turning about its own normal does not move). Beads
+// and front glass), when the wall stays put (granular/sim:stationary_walls; the faces moved by
+// analysis/voronoi:ContainerOnWallPlanes, as granular_analyze coarse_grain does by default). Beads
 // against a flat wall then get cells clipped by it; with the domain box alone the front-glass
 // beads' cells reached 2.5 mm past the glass, which read φ ≈ 0.25 in the narrow drum's front
 // column and lowered its width-averaged φ by 0.04 (README "φ(I)").

@@ -43,64 +43,8 @@ TEST(DrumObservablesTest, VoronoiContainerEndsAtTheRearPlaneAndTheFrontGlass) {
   EXPECT_EQ(slice.min.x(), periodic->domain().min_m().x());
   EXPECT_EQ(slice.max.x(), periodic->domain().max_m().x());
 
-  // A front plane that moves is left out: translated, removed, or turning about an axis across
-  // its normal (it sweeps through the box).
-  for (int change = 0; change < 3; ++change) {
-    proto::Study moved = *narrow;
-    for (proto::Wall& wall : *moved.mutable_walls()) {
-      if (wall.name() != "front") continue;
-      if (change == 0) wall.mutable_translation()->mutable_velocity_m_per_s()->set_x(0.01);
-      if (change == 1) wall.set_remove_at_time_s(1.0);
-      if (change == 2) {
-        wall.mutable_rotation()->mutable_axis()->set_x(0.0);
-        wall.mutable_rotation()->mutable_axis()->set_z(1.0);
-      }
-    }
-    EXPECT_EQ(VoronoiContainerInWalls(moved).max.x(), narrow->domain().max_m().x()) << change;
-    EXPECT_EQ(VoronoiContainerInWalls(moved).min.x(), 0.0) << change;
-  }
-}
-
-TEST(DrumObservablesTest, BeadsAgainstTheFrontGlassGetTheBedsCells) {
-  // A simple cubic packing of 1 mm spheres, spacing a = 1.25 mm, five layers between a rear
-  // plane at x = 0 and a front plane at x = 5a, periodic in y and z, in a domain box that
-  // reaches 2.5 mm past both planes (as the drum configs' does). Inside the planes every cell is
-  // the lattice cube a³, so φ = (π/6)(d/a)³ in every layer; in the domain box alone the two wall
-  // layers' cells reach to its faces.
-  const double a = 1.25e-3, d = 1e-3;
-  proto::Study study;
-  study.mutable_domain()->mutable_min_m()->set_x(-2.5e-3);
-  study.mutable_domain()->mutable_max_m()->set_x(5 * a + 2.5e-3);
-  study.mutable_domain()->mutable_max_m()->set_y(4 * a);
-  study.mutable_domain()->mutable_max_m()->set_z(4 * a);
-  study.mutable_domain()->set_periodic_y(true);
-  study.mutable_domain()->set_periodic_z(true);
-  proto::Wall* rear = study.add_walls();
-  rear->mutable_plane()->mutable_normal()->set_x(1.0);
-  proto::Wall* front = study.add_walls();
-  front->mutable_plane()->mutable_point_m()->set_x(5 * a);
-  front->mutable_plane()->mutable_normal()->set_x(-1.0);
-  std::vector<Eigen::Vector3d> positions;
-  for (int i = 0; i < 5; ++i)
-    for (int j = 0; j < 4; ++j)
-      for (int k = 0; k < 4; ++k) positions.emplace_back((i + 0.5) * a, (j + 0.5) * a, (k + 0.5) * a);
-  const std::vector<double> radii(positions.size(), 0.5 * d);
-  const analysis::VoronoiContainer walled = VoronoiContainerInWalls(study);
-  absl::StatusOr<std::vector<std::optional<double>>> cells =
-      analysis::RadicalVoronoiCellMeasures(positions, radii, walled);
-  ASSERT_TRUE(cells.ok()) << cells.status();
-  for (size_t p = 0; p < positions.size(); ++p) {
-    ASSERT_TRUE((*cells)[p].has_value()) << p;
-    EXPECT_NEAR(*(*cells)[p], a * a * a, 1e-9 * a * a * a) << p;
-  }
-  analysis::VoronoiContainer domain_box = walled;
-  domain_box.min.x() = study.domain().min_m().x();
-  domain_box.max.x() = study.domain().max_m().x();
-  cells = analysis::RadicalVoronoiCellMeasures(positions, radii, domain_box);
-  ASSERT_TRUE(cells.ok()) << cells.status();
-  // The front layer's cell runs from 4a (half-way to the layer behind) to the box face
-  // 5a + 2.5 mm: a + 2.5 mm = 3a long, so its φ is a third of the bed's.
-  EXPECT_NEAR(*(*cells).back(), (a + 2.5e-3) * a * a, 1e-9 * a * a * a);
+  // Which planes count as staying put is granular/sim:stationary_walls_test's; how the faces
+  // move and what that does to the cells, analysis/voronoi:voronoi_test's.
 }
 
 TEST(DrumObservablesTest, BoxLengthOutsideItsRangeIsRejectedByName) {
