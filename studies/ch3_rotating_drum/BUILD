@@ -143,6 +143,19 @@ sh_test(
     ] + glob(["lite_records/**"]),
 )
 
+# block_spread.py (README "Window to window") on records written by the test with known block
+# values, and on every kept record's blocks.
+sh_test(
+    name = "block_spread_test",
+    size = "small",
+    srcs = ["block_spread_test.sh"],
+    data = [
+        "block_spread.py",
+        "block_spread_test.py",
+        "drum_tables.py",
+    ] + glob(["lite_records/**"]),
+)
+
 # mu_i_cut.py (README "The narrow walled lite fields") on profiles with a known μ(I).
 sh_test(
     name = "mu_i_cut_test",
