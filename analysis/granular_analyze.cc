@@ -16,10 +16,10 @@
 //                 drum-width averages and the layer detection of analysis/layers; δθ is the
 //                 thesis's rule (3D major axes per frame, then averaged; the per-box CSV has
 //                 the flow-plane angles of the time-averaged tensors beside it), α the
-//                 misalignment of s and γ̇^d (App. C.5); φ's Voronoi cells in the run's
-//                 domain box with its faces on the stationary plane walls of the config the
-//                 run stored (--voronoi_walls=false: the box alone), or in
-//                 --voronoi_min/--voronoi_max
+//                 misalignment of s and γ̇^d (App. C.5); φ's Voronoi cells, and the boxes'
+//                 volumes for σ, in the run's domain box with its faces on the stationary
+//                 plane walls of the config the run stored (--voronoi_walls=false: the box
+//                 alone), or in --voronoi_min/--voronoi_max
 //   wall_velocity v_yw(z) near the wall (--wall_point, --wall_normal)
 // Angles are printed in degrees; everything else in SI units. Undefined values print as "-".
 #include <cmath>
@@ -91,13 +91,14 @@ ABSL_FLAG(double, x_last_d, 9.0, "coarse_grain: last grid x [d̄].");
 ABSL_FLAG(double, max_depth_d, 100.0, "coarse_grain / wall_velocity: deepest grid z [d̄].");
 ABSL_FLAG(bool, voronoi, true, "coarse_grain: compute φ from the radical Voronoi tessellation.");
 ABSL_FLAG(std::string, voronoi_min, "",
-          "coarse_grain: low corner x,y,z [m] (world) of the Voronoi container; empty: the run's "
-          "domain box (with --voronoi_walls, its faces on the run's flat walls). A non-periodic "
-          "face clips the cells there: put it on a flat wall (the drum's rear plane, its front "
-          "glass) so that the beads against the wall get cells bounded by it, not reaching to "
-          "the domain box beyond.");
+          "coarse_grain: low corner x,y,z [m] (world) of the particle space (the Voronoi "
+          "container, which also bounds the boxes' volumes for sigma); empty: the run's domain "
+          "box (with --voronoi_walls, its faces on the run's flat walls). A non-periodic face "
+          "clips the cells there: put it on a flat wall (the drum's rear plane, its front glass) "
+          "so that the beads against the wall get cells bounded by it, not reaching to the "
+          "domain box beyond.");
 ABSL_FLAG(std::string, voronoi_max, "",
-          "coarse_grain: high corner x,y,z [m] (world) of the Voronoi container; empty: the "
+          "coarse_grain: high corner x,y,z [m] (world) of the particle space; empty: the "
           "run's domain box (see --voronoi_min). On a periodic axis the two corners also set "
           "the period the cells wrap with: give the run's domain box values on that axis.");
 ABSL_FLAG(bool, voronoi_walls, true,
@@ -331,7 +332,8 @@ std::string DescribeContainer(const VoronoiContainer& container) {
   return text;
 }
 
-// The Voronoi container: --voronoi_min / --voronoi_max, each corner defaulting to the first
+// The particle space (the Voronoi container, and the bound of the boxes' volumes for σ):
+// --voronoi_min / --voronoi_max, each corner defaulting to the first
 // frame's domain box (its periodic flags kept); without them, that box with its faces on the
 // stationary plane walls of the config the run stored (--voronoi_walls). nullopt: the domain
 // box of each frame, as the accumulator takes it by default. Prints which one is used.
@@ -378,8 +380,8 @@ absl::StatusOr<std::optional<VoronoiContainer>> VoronoiContainerFor(const RunRea
                    "with --voronoi_min / --voronoi_max\n";
     }
   }
-  std::cout << "Voronoi container: " << source << ", " << DescribeContainer(chosen.value_or(box))
-            << "\n";
+  std::cout << "particle space (Voronoi cells, box volumes of sigma): " << source << ", "
+            << DescribeContainer(chosen.value_or(box)) << "\n";
   return chosen;
 }
 
@@ -402,9 +404,11 @@ absl::Status RunCoarseGrain(const RunReader& reader) {
   std::optional<Snapshot> first;
   if (!frames.empty()) {
     ASSIGN_OR_RETURN(first, reader.ReadFrame(frames.front()));
-    if (options.compute_volume_fraction) {
-      ASSIGN_OR_RETURN(options.voronoi_container, VoronoiContainerFor(reader, *first));
-    }
+    ASSIGN_OR_RETURN(const std::optional<VoronoiContainer> container,
+                     VoronoiContainerFor(reader, *first));
+    if (options.compute_volume_fraction) options.voronoi_container = container;
+    // The boxes' volumes for σ end where the cells do.
+    options.particle_space = container.value_or(DomainContainer(*first));
   }
   ASSIGN_OR_RETURN(CoarseGrainAccumulator accumulator, CoarseGrainAccumulator::Create(grid, options));
   if (first) RETURN_IF_ERROR(accumulator.Add(*first));

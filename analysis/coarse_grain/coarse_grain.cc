@@ -68,6 +68,32 @@ FlowPlaneAngles AnglesInFlowPlane(const FabricTensors& fabric, const CoarseGrain
   return angles;
 }
 
+// The part of box (ix, iz) inside `space` [m^3], clipped along each frame axis that lies along a
+// world axis on which the space is not periodic. Bit-identical to the whole box's volume when
+// nothing is clipped.
+double BoxVolumeInside(const CoarseGrainGrid& grid, int ix, int iz,
+                       const std::optional<VoronoiContainer>& space) {
+  const double whole = grid.box_size.prod();
+  if (!space.has_value()) return whole;
+  constexpr double kAlong = 1.0 - 1e-9;
+  const Eigen::Vector3d center_W =
+      grid.frame.origin_W +
+      grid.frame.rotation_WF * Eigen::Vector3d(grid.x_values[ix], grid.y_center, grid.z_values[iz]);
+  double inside = 1.0;
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector3d axis_W = grid.frame.rotation_WF.col(k);
+    for (int a = 0; a < 3; ++a) {
+      if (space->periodic[a] || std::abs(axis_W[a]) < kAlong) continue;
+      const double half = 0.5 * grid.box_size[k];
+      const double low = center_W[a] - half, high = center_W[a] + half;
+      if (low >= space->min[a] && high <= space->max[a]) continue;
+      inside *= std::max(0.0, std::min(high, space->max[a]) - std::max(low, space->min[a])) /
+                (high - low);
+    }
+  }
+  return inside == 1.0 ? whole : whole * inside;
+}
+
 }  // namespace
 
 absl::StatusOr<CoarseGrainGrid> DrumCentreGrid(const Frame& frame, double mean_diameter,
@@ -233,13 +259,13 @@ absl::StatusOr<CoarseGrainedFields> CoarseGrainAccumulator::Finish() const {
   fields.grid = grid_;
   fields.snapshot_count = snapshot_count_;
   fields.boxes.resize(sums_.size());
-  const double volume = grid_.box_size.prod();
   for (int iz = 0; iz < grid_.z_count(); ++iz) {
     for (int ix = 0; ix < grid_.x_count(); ++ix) {
       const BoxSums& sums = sums_[grid_.index(ix, iz)];
       BoxFields& box = fields.boxes[grid_.index(ix, iz)];
       box.x = grid_.x_values[ix];
       box.z = grid_.z_values[iz];
+      box.volume = BoxVolumeInside(grid_, ix, iz, options_.particle_space);
       box.mean_particle_count = sums.particle_count / snapshot_count_;
       if (sums.mass > 0.0) {
         const Eigen::Vector3d velocity = sums.momentum / sums.mass;
@@ -254,8 +280,8 @@ absl::StatusOr<CoarseGrainedFields> CoarseGrainAccumulator::Finish() const {
       if (sums.volume_particles > 0 && sums.cell_volume > 0.0) {
         box.volume_fraction = sums.solid_volume / sums.cell_volume;
       }
-      if (sums.fabric.contact_count > 0) {
-        const Eigen::Matrix3d sigma = sums.stress_moment / (volume * snapshot_count_);
+      if (sums.fabric.contact_count > 0 && box.volume > 0.0) {
+        const Eigen::Matrix3d sigma = sums.stress_moment / (box.volume * snapshot_count_);
         box.stress = sigma;
         absl::StatusOr<StressInvariants> invariants = ComputeStressInvariants(sigma, 3);
         if (invariants.ok()) {

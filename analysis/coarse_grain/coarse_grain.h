@@ -13,7 +13,8 @@
 //              field between neighbouring grid points (central inside, one-sided at edges; a
 //              grid with one x value is taken uniform in x)
 //   γ̇^d      = γ̇ − (tr γ̇/3) I,  |γ̇^d| = sqrt(2 γ̇^d:γ̇^d)
-//   σ        = Σ_snapshots Σ_c sym(f^c ⊗ b^c) / (V N_snapshots)     eq. 2.7, contact point in box
+//   σ        = Σ_snapshots Σ_c sym(f^c ⊗ b^c) / (V N_snapshots)     eq. 2.7, contact point in box;
+//              V the part of the box inside the particle space (options.particle_space)
 //   P, τ, μ  from the time-averaged σ (analysis/stress)
 //   I        = |γ̇^d| d̄ sqrt(ρ_s/P)
 //   Z        = Σ contacts of the box's particles / Σ particles   (analysis/coordination)
@@ -68,6 +69,12 @@ struct CoarseGrainOptions {
   bool compute_volume_fraction = true;
   // Voronoi container; absent: the snapshot's domain box and periodic flags.
   std::optional<VoronoiContainer> voronoi_container;
+  // The space the particles can occupy (usually the Voronoi container: the domain box with its
+  // faces on the flat walls). A box reaching past one of its non-periodic faces along a frame
+  // axis that lies along that face's normal takes the part of its volume inside as V in σ: the
+  // contacts beyond a wall are missing, not zero-force. Along other axes boxes count whole.
+  // Absent: every box's whole volume.
+  std::optional<VoronoiContainer> particle_space;
   ContactFilter contact_filter;
   // Flow plane for θ_c, θ_f: frame axes (0 = x, 1 = y, 2 = z); angle from u towards v.
   int flow_plane_u = 1;
@@ -77,6 +84,7 @@ struct CoarseGrainOptions {
 
 struct BoxFields {
   double x = 0.0, z = 0.0;  // grid point [m] in F
+  double volume = 0.0;      // V of σ [m^3]: the part of the box inside the particle space
   double mean_particle_count = 0.0;  // per snapshot
   std::optional<Eigen::Vector3d> velocity;  // [m/s] in F
   std::optional<double> speed;              // |v|

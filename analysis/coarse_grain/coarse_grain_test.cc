@@ -263,6 +263,61 @@ TEST(CoarseGrainTest, VolumeFractionOfTouchingCubicLatticeIsPiOverSix) {
   }
 }
 
+// A wall across the last column of boxes: with the particle space ending at x = 6.25 d̄, the
+// boxes at x = 5.5 d̄ (extent [4.25, 6.75] d̄) count 2.0 of their 2.5 d̄ width, so with the same
+// contacts their P and τ read 2.5/2 of the lattice's, μ the same and I by sqrt(2/2.5); the
+// other columns are whole. A space periodic along x, or a frame with no axis along x, leaves
+// every box whole (the analytic fields of the lattice).
+TEST(CoarseGrainTest, BoxesReachingPastAWallTakeTheirVolumeInside) {
+  const Frame frame;
+  const Snapshot lattice = ShearedLattice(frame);
+  CoarseGrainOptions options = Options(false);
+  VoronoiContainer space;
+  space.min = lattice.domain_min;
+  space.max = lattice.domain_max;
+  space.max.x() = 6.25 * kDiameter;
+  space.periodic = {false, true, true};
+  options.particle_space = space;
+  const CoarseGrainedFields walled = CoarseGrain({lattice}, LatticeGrid(frame), options).value();
+  const CoarseGrainedFields whole =
+      CoarseGrain({lattice}, LatticeGrid(frame), Options(false)).value();
+  ExpectAnalyticFields(whole);
+  for (int iz = 0; iz < walled.grid.z_count(); ++iz) {
+    for (int ix = 0; ix < walled.grid.x_count(); ++ix) {
+      const BoxFields& box = walled.at(ix, iz);
+      const BoxFields& reference = whole.at(ix, iz);
+      const double inside = ix + 1 == walled.grid.x_count() ? 2.0 / 2.5 : 1.0;
+      EXPECT_NEAR(box.volume, reference.volume * inside, 1e-12 * reference.volume) << ix;
+      EXPECT_NEAR(*box.pressure, *reference.pressure / inside, kRelative * *box.pressure) << ix;
+      EXPECT_NEAR(*box.shear_stress, *reference.shear_stress / inside,
+                  kRelative * *box.pressure) << ix;
+      EXPECT_NEAR(*box.friction_ratio, *reference.friction_ratio, kRelative) << ix;
+      EXPECT_NEAR(*box.inertial_number, *reference.inertial_number * std::sqrt(inside),
+                  kRelative * *box.inertial_number) << ix;
+    }
+  }
+
+  space.periodic[0] = true;
+  options.particle_space = space;
+  ExpectAnalyticFields(CoarseGrain({lattice}, LatticeGrid(frame), options).value());
+
+  Frame turned;
+  turned.rotation_WF =
+      Eigen::AngleAxisd(0.5, Eigen::Vector3d(1.0, 1.0, 1.0).normalized()).toRotationMatrix();
+  const Snapshot turned_lattice = ShearedLattice(turned);
+  // A plane x_W = const through the centre of the last column's first box: it crosses that box,
+  // but along no frame axis.
+  const CoarseGrainGrid turned_grid = LatticeGrid(turned);
+  space.periodic = {false, false, false};
+  space.min = Eigen::Vector3d::Constant(-1.0);
+  space.max = Eigen::Vector3d::Constant(1.0);
+  space.max.x() = (turned.rotation_WF * Eigen::Vector3d(turned_grid.x_values.back(),
+                                                        turned_grid.y_center,
+                                                        turned_grid.z_values.front())).x();
+  options.particle_space = space;
+  ExpectAnalyticFields(CoarseGrain({turned_lattice}, turned_grid, options).value());
+}
+
 TEST(CoarseGrainTest, EmptyBoxesAreUndefinedAndBadInputFails) {
   const Frame frame;
   CoarseGrainGrid grid = LatticeGrid(frame);

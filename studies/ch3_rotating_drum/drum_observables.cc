@@ -370,6 +370,9 @@ absl::StatusOr<DrumAnalysis> AnalyseDrumRun(const proto::Study& study, const Run
   options.solid_density = solid_density;
   options.drum_angular_speed = omega;
   options.voronoi_container = VoronoiContainerInWalls(study);
+  // The same space bounds the boxes' volumes for σ (the narrow drum's front column reaches
+  // 0.17 d̄ past the glass).
+  options.particle_space = options.voronoi_container;
   absl::StatusOr<analysis::CoarseGrainAccumulator> accumulator =
       analysis::CoarseGrainAccumulator::Create(grid, options);
   if (!accumulator.ok()) return accumulator.status();
