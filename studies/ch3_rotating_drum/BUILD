@@ -143,6 +143,22 @@ sh_test(
     ] + glob(["lite_records/**"]),
 )
 
+# drum_reanalyse end to end on a short ci run, as the lite records and their blocks are made
+# (README "Kept lite records").
+sh_test(
+    name = "drum_reanalyse_test",
+    size = "medium",
+    srcs = ["drum_reanalyse_test.sh"],
+    data = [
+        ":drum_reanalyse",
+        ":rotating_drum",
+        "block_spread.py",
+        "configs/drum_w10_mu0.4_w33.69_ci.pbtxt",
+        "drum_reanalyse_test.py",
+        "drum_tables.py",
+    ],
+)
+
 # block_spread.py (README "Window to window") on records written by the test with known block
 # values, and on every kept record's blocks.
 sh_test(
