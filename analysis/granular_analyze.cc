@@ -420,7 +420,8 @@ absl::Status RunCoarseGrain(const RunReader& reader) {
   ASSIGN_OR_RETURN(const CoarseGrainedFields fields, accumulator.Finish());
   Table boxes({"x_m", "z_m", "particles", "vx", "vy", "vz", "speed", "dv", "gamma_d", "P_Pa",
                "tau_Pa", "mu", "I", "Z", "phi", "deformation", "theta_c_deg", "theta_f_deg",
-               "delta_theta_deg", "delta_theta_flow_plane_deg", "a_c", "a_f", "alpha_deg"});
+               "delta_theta_deg", "delta_theta_flow_plane_deg", "a_c", "a_f", "alpha_deg",
+               "volume_m3"});
   for (const BoxFields& box : fields.boxes) {
     const auto component = [&box](int k) -> std::optional<double> {
       if (!box.velocity) return std::nullopt;
@@ -432,7 +433,7 @@ absl::Status RunCoarseGrain(const RunReader& reader) {
                   box.volume_fraction, box.local_deformation, Degrees(box.theta_c),
                   Degrees(box.theta_f), Degrees(box.misalignment_3d_per_snapshot),
                   Degrees(box.misalignment), box.contact_anisotropy, box.force_anisotropy,
-                  Degrees(box.codirectionality_misalignment)});
+                  Degrees(box.codirectionality_misalignment), box.volume});
   }
   const std::string csv = absl::GetFlag(FLAGS_csv);
   if (!csv.empty()) {

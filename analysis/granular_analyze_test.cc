@@ -158,7 +158,7 @@ TEST(GranularAnalyzeTest, CoarseGrainVolumeFractionInAContainerOnTheWalls) {
   ASSERT_NO_FATAL_FAILURE(WriteOneFrameRun(run, WallBoundedLattice()));
 
   // Frame origin mid-width at y, z = 4a; x across the walls, z "into the bed" along world z.
-  // Grid x = −2 … 2 d̄ about 2.5a: the outer boxes [0.125, 2.125] mm and [4.375, 6.375] mm hold
+  // Grid x = −2 … 2 d̄ about 2.5a: the outer boxes [0.125, 2.125] mm and [4.125, 6.125] mm hold
   // the wall layers (centres 0.625 and 5.625 mm).
   const std::string common = LatticeCoarseGrainCommand(run);
   const double lattice_phi = M_PI / 6.0 * std::pow(d / a, 3);
@@ -237,6 +237,24 @@ TEST(GranularAnalyzeTest, CoarseGrainPutsTheVoronoiContainerOnTheRunsFlatWalls) 
       const bool outer = std::abs(std::abs(xs[row]) - 2 * d) < 1e-9;
       EXPECT_NEAR(phis[row], lattice_phi * (outer && !c.on_walls ? 0.5 : 1.0), 1e-9)
           << c.run << c.flags << " x " << xs[row];
+    }
+    // The same space bounds σ's box volumes: a column at x = +3 d̄ (world x 5.125-7.125 mm)
+    // reaches past the front wall at 6.25 mm and keeps 1.125 of its 2 mm; the one at +2 d̄
+    // (4.125-6.125 mm) is whole.
+    const std::string columns_csv = dir + "/columns.csv";
+    const std::string columns = absl::StrCat(LatticeCoarseGrainCommand(c.run), c.flags,
+                                             " --x_first_d=2 --x_last_d=3 --csv=", columns_csv,
+                                             " > ", dir, "/stdout.txt 2>&1");
+    ASSERT_EQ(std::system(columns.c_str()), 0) << ReadAll(dir + "/stdout.txt");
+    const std::vector<double> column_xs = CsvColumn(columns_csv, "x_m");
+    const std::vector<double> volumes = CsvColumn(columns_csv, "volume_m3");
+    ASSERT_EQ(volumes.size(), 2u * 3u) << ReadAll(columns_csv);
+    const double whole_box = 2 * d * 20 * d * 2 * d;
+    for (size_t row = 0; row < volumes.size(); ++row) {
+      const bool past_the_front = c.on_walls && std::abs(column_xs[row] - 3 * d) < 1e-9;
+      EXPECT_NEAR(volumes[row], whole_box * (past_the_front ? 1.125 / 2.0 : 1.0),
+                  1e-9 * whole_box)
+          << c.run << c.flags << " x " << column_xs[row];
     }
   }
 }
