@@ -70,12 +70,11 @@ FlowPlaneAngles AnglesInFlowPlane(const FabricTensors& fabric, const CoarseGrain
 
 // The part of box (ix, iz) inside `space` [m^3], clipped along each frame axis that lies along a
 // world axis on which the space is not periodic. Bit-identical to the whole box's volume when
-// nothing is clipped.
+// nothing is clipped (`inside` then stays exactly 1).
 double BoxVolumeInside(const CoarseGrainGrid& grid, int ix, int iz,
                        const std::optional<VoronoiContainer>& space) {
   const double whole = grid.box_size.prod();
   if (!space.has_value()) return whole;
-  constexpr double kAlong = 1.0 - 1e-9;
   const Eigen::Vector3d center_W =
       grid.frame.origin_W +
       grid.frame.rotation_WF * Eigen::Vector3d(grid.x_values[ix], grid.y_center, grid.z_values[iz]);
@@ -83,7 +82,7 @@ double BoxVolumeInside(const CoarseGrainGrid& grid, int ix, int iz,
   for (int k = 0; k < 3; ++k) {
     const Eigen::Vector3d axis_W = grid.frame.rotation_WF.col(k);
     for (int a = 0; a < 3; ++a) {
-      if (space->periodic[a] || std::abs(axis_W[a]) < kAlong) continue;
+      if (space->periodic[a] || std::abs(axis_W[a]) < kAlongAxisComponent) continue;
       const double half = 0.5 * grid.box_size[k];
       const double low = center_W[a] - half, high = center_W[a] + half;
       if (low >= space->min[a] && high <= space->max[a]) continue;
@@ -91,7 +90,7 @@ double BoxVolumeInside(const CoarseGrainGrid& grid, int ix, int iz,
                 (high - low);
     }
   }
-  return inside == 1.0 ? whole : whole * inside;
+  return whole * inside;
 }
 
 }  // namespace

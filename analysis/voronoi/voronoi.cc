@@ -94,11 +94,10 @@ VoronoiContainer DomainContainer(const Snapshot& snapshot) {
 
 VoronoiContainer ContainerOnWallPlanes(VoronoiContainer box,
                                        const std::vector<Eigen::Hyperplane<double, 3>>& walls) {
-  constexpr double kAlong = 1.0 - 1e-9;
   for (const Eigen::Hyperplane<double, 3>& wall : walls) {
     const Eigen::Vector3d n = wall.normal();
     for (int a = 0; a < 3; ++a) {
-      if (box.periodic[a] || std::abs(n[a]) < kAlong) continue;
+      if (box.periodic[a] || std::abs(n[a]) < kAlongAxisComponent) continue;
       // n ≈ ±e_a, so the plane n·x + offset = 0 crosses axis a at −offset / n_a.
       const double position = -wall.offset() / n[a];
       if (position <= box.min[a] || position >= box.max[a]) continue;

@@ -30,6 +30,10 @@ struct VoronoiContainer {
   std::array<bool, 3> periodic = {false, false, false};
 };
 
+// A unit vector (a wall normal, a frame axis) whose component along a world axis exceeds this
+// in size lies along that axis: unit on input, so only round-off separates it from ±1.
+inline constexpr double kAlongAxisComponent = 1.0 - 1e-9;
+
 // The snapshot's domain box with its periodic flags, the container used when none is given.
 VoronoiContainer DomainContainer(const Snapshot& snapshot);
 

@@ -101,8 +101,9 @@ def difference(first, second):
     return delta, error, (delta / error if error > 0.0 else float("nan"))
 
 
-def error_text(row):
-    return ("≥ %.4g" if row[6] else "%.4g") % row[5]
+def bounded_text(value, lower_bound):
+    """An error as printed: with "≥" when it is only a lower bound."""
+    return ("≥ %.4g" if lower_bound else "%.4g") % value
 
 
 def main(args):
@@ -123,7 +124,7 @@ def main(args):
         for quantity in quantities:
             row = table[quantity]
             print("  %-*s %12.6g %12.4g %12.4g %14s" % (width, quantity, row[0], row[3], row[4],
-                                                        error_text(row)))
+                                                        bounded_text(row[5], row[6])))
     if len(tables) == 2:
         print("difference %s − %s" % (os.path.basename(run_stem(records[1])),
                                       os.path.basename(run_stem(records[0]))))
@@ -134,7 +135,7 @@ def main(args):
             bound = first[6] or second[6]
             # With a lower-bound error the difference is at most that many errors, in size.
             print("  %-*s %+12.4g %14s %10s" % (
-                width, quantity, delta, ("≥ %.4g" if bound else "%.4g") % error,
+                width, quantity, delta, bounded_text(error, bound),
                 ("≤ %.1f" % abs(sigmas)) if bound else ("%+.1f" % sigmas)))
 
 

@@ -7,6 +7,7 @@ import hashlib
 import os
 import subprocess
 import sys
+import tempfile
 import unittest
 
 import h5py
@@ -41,7 +42,7 @@ def reanalyse(*flags):
 class DrumReanalyseTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
-        cls.out = os.environ.get("TEST_TMPDIR") or __import__("tempfile").mkdtemp()
+        cls.out = os.environ.get("TEST_TMPDIR") or tempfile.mkdtemp()
         run_dir = os.path.join(cls.out, "run")
         subprocess.run([ROTATING_DRUM, "--config=" + CONFIG, "--set=" + SHORT,
                         "--output_dir=" + run_dir, "--threads=1", "--quiet"],
