@@ -143,6 +143,38 @@ sh_test(
     ] + glob(["lite_records/**"]),
 )
 
+# One field from its config to its kept record and blocks, resumable (README "Kept lite
+# records"): bazel run //studies/ch3_rotating_drum:lite_field -- --stem=... --work_dir=/abs/runs
+sh_binary(
+    name = "lite_field",
+    srcs = ["lite_field.sh"],
+    data = [
+        ":drum_reanalyse",
+        ":rotating_drum",
+        "//studies/appC_calibration:drum_calibration",
+        "drum_tables.py",
+        "lite_field.py",
+        "wall_traction.py",
+    ] + glob(["configs/*.pbtxt"]),
+)
+
+# lite_field.py end to end on a short ci run: what it makes, resuming, redoing nothing twice.
+sh_test(
+    name = "lite_field_test",
+    size = "medium",
+    srcs = ["lite_field_test.sh"],
+    data = [
+        ":drum_reanalyse",
+        ":rotating_drum",
+        "//studies/appC_calibration:drum_calibration",
+        "configs/drum_w10_mu0.4_w33.69_ci.pbtxt",
+        "drum_tables.py",
+        "lite_field.py",
+        "lite_field_test.py",
+        "wall_traction.py",
+    ],
+)
+
 # drum_reanalyse end to end on a short ci run, as the lite records and their blocks are made
 # (README "Kept lite records").
 sh_test(
