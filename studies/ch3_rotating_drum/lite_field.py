@@ -21,7 +21,8 @@ again after the machine or the session stopped (a lite field takes 1-7 h on two 
 The records and blocks get no .xdmf (they have no frames to view). Steps 2-4 run --jobs at a
 time, one thread each. Each step's output goes to <work_dir>/<stem>/logs/<step>.log; a failed
 step stops the script with its name and the log's tail, and leaves nothing it half wrote (every
-tool writes its files atomically).
+tool writes its files atomically). The config with its --set is checked by the engine
+(--validate_only) before any folder is made.
 """
 import argparse
 import concurrent.futures
@@ -127,17 +128,30 @@ def remove_if_there(path):
         os.remove(path)
 
 
+def overrides(flags):
+    text = "output.checkpoint_interval_steps=%d" % flags.checkpoint_interval_steps
+    return flags.set + "," + text if flags.set else text
+
+
+def validate(flags):
+    """The engine's own check of the config with its --set, before any folder is made."""
+    checked = subprocess.run([flags.rotating_drum, "--config=" + flags.config,
+                              "--set=" + overrides(flags), "--validate_only"],
+                             capture_output=True, text=True)
+    if checked.returncode != 0:
+        fail("%s with --set=%s: %s" % (flags.config, overrides(flags),
+                                       (checked.stderr or checked.stdout).strip()))
+
+
 def simulate(flags, field_dir, run_path, log_dir):
     done_path = os.path.join(field_dir, "run.done")
     if os.path.exists(done_path) and os.path.exists(run_path):
         print("run: done before (%s)" % done_path)
         return
     checkpoint = os.path.join(field_dir, flags.stem + ".ckpt")
-    overrides = "output.checkpoint_interval_steps=%d" % flags.checkpoint_interval_steps
-    if flags.set:
-        overrides = flags.set + "," + overrides
     command = [flags.rotating_drum, "--config=" + flags.config, "--output_dir=" + field_dir,
-               "--threads=%d" % flags.threads, "--checkpoint=" + checkpoint, "--set=" + overrides]
+               "--threads=%d" % flags.threads, "--checkpoint=" + checkpoint,
+               "--set=" + overrides(flags)]
     resuming = os.path.exists(checkpoint)
     if resuming:
         command.append("--restart")
@@ -210,6 +224,7 @@ def reread(flags, field_dir, run_path, log_dir):
 
 def main(argv):
     flags = parse_flags(argv)
+    validate(flags)
     field_dir = os.path.join(flags.work_dir, flags.stem)
     log_dir = os.path.join(field_dir, "logs")
     os.makedirs(log_dir, exist_ok=True)

@@ -128,7 +128,8 @@ class LiteFieldTest(unittest.TestCase):
                              (["--checkpoint_interval_steps=10"],
                               "--checkpoint_interval_steps = 10: allowed 1000 or more"),
                              (["--set=output.checkpoint_interval_steps=5"],
-                              "give the checkpoint interval as --checkpoint_interval_steps")):
+                              "give the checkpoint interval as --checkpoint_interval_steps"),
+                             (["--set=seed=-1"], "seed")):
             refused = lite_field(empty, empty, *flags)
             self.assertNotEqual(refused.returncode, 0, flags)
             self.assertIn(named, refused.stderr, flags)
