@@ -4,10 +4,13 @@
 
     bazel run //studies/ch3_rotating_drum:lite_field -- --stem=drum_w21_mu0.6_w05.73_lite \\
         --work_dir=/abs/runs [--records_dir=/abs/records] [--threads=2] [--jobs=2] \\
-        [--checkpoint_interval_steps=60000] [--set=path=value,...]
+        [--checkpoint_interval_steps=60000] [--seed=2] [--set=path=value,...]
 
-Steps, each skipped when its output is already there, so that the same command picks a field up
-again after the machine or the session stopped (a lite field takes 1-7 h on two cores):
+With --seed=N (N >= 2) the field is another realisation, named <stem>_seed<N> in every path
+below (as `drum_w21_mu0.4_w33.69_lite_seed2`): the seed draws the bead sizes, the fill and the
+glued wall beads. Steps, each skipped when its output is already there, so that the same command
+picks a field up again after the machine or the session stopped (a lite field takes 1-7 h on
+two cores):
   1. run: `rotating_drum --config=configs/<stem>.pbtxt` into <work_dir>/<stem>/, checkpointed
      every --checkpoint_interval_steps steps and resumed from that checkpoint (`--restart`: the
      same bytes as an unbroken run, tests/checkpoint_restart_test) when one is there; the run
@@ -70,6 +73,9 @@ def parse_flags(argv):
                         help="re-reads at a time for steps 2-4, 1-16")
     parser.add_argument("--checkpoint_interval_steps", type=int, default=60000,
                         help="steps between checkpoints, >= 1000")
+    parser.add_argument("--seed", type=int, default=None,
+                        help="another realisation of the field (>= 2; the seed draws the bead "
+                             "sizes, the fill and the glued wall beads): named <stem>_seed<N>")
     parser.add_argument("--set", default="", help="the run's --set overrides")
     parser.add_argument("--rotating_drum", required=True)
     parser.add_argument("--drum_reanalyse", required=True)
@@ -82,9 +88,14 @@ def parse_flags(argv):
         if value < low or (high is not None and value > high):
             fail("%s = %d: allowed %d%s" % (name, value, low,
                                             "-%d" % high if high is not None else " or more"))
-    if "checkpoint_interval_steps" in flags.set:
-        fail("--set = '%s': give the checkpoint interval as --checkpoint_interval_steps"
-             % flags.set)
+    if flags.seed is not None and flags.seed < 2:
+        fail("--seed = %d: allowed 2 or more (seed 1 is the stock config's: leave --seed out)"
+             % flags.seed)
+    for field, flag in (("output.checkpoint_interval_steps", "--checkpoint_interval_steps"),
+                        ("seed", "--seed"), ("output.path", "--seed")):
+        if any(item.split("=")[0] == field for item in flags.set.split(",")):
+            fail("--set = '%s': give %s through %s" % (flags.set, field, flag))
+    flags.name = flags.stem if flags.seed is None else "%s_seed%d" % (flags.stem, flags.seed)
     flags.config = os.path.join(HERE, "configs", flags.stem + ".pbtxt")
     if os.sep in flags.stem or not os.path.isfile(flags.config):
         known = sorted(name[:-len(".pbtxt")] for name in os.listdir(os.path.join(HERE, "configs"))
@@ -129,8 +140,11 @@ def remove_if_there(path):
 
 
 def overrides(flags):
-    text = "output.checkpoint_interval_steps=%d" % flags.checkpoint_interval_steps
-    return flags.set + "," + text if flags.set else text
+    items = [flags.set] if flags.set else []
+    if flags.seed is not None:
+        items += ["seed=%d" % flags.seed, "output.path=%s.h5" % flags.name]
+    items.append("output.checkpoint_interval_steps=%d" % flags.checkpoint_interval_steps)
+    return ",".join(items)
 
 
 def validate(flags):
@@ -148,14 +162,14 @@ def simulate(flags, field_dir, run_path, log_dir):
     if os.path.exists(done_path) and os.path.exists(run_path):
         print("run: done before (%s)" % done_path)
         return
-    checkpoint = os.path.join(field_dir, flags.stem + ".ckpt")
+    checkpoint = os.path.join(field_dir, flags.name + ".ckpt")
     command = [flags.rotating_drum, "--config=" + flags.config, "--output_dir=" + field_dir,
                "--threads=%d" % flags.threads, "--checkpoint=" + checkpoint,
                "--set=" + overrides(flags)]
     resuming = os.path.exists(checkpoint)
     if resuming:
         command.append("--restart")
-    print("run: %s %s (progress in %s)" % ("resuming" if resuming else "starting", flags.stem,
+    print("run: %s %s (progress in %s)" % ("resuming" if resuming else "starting", flags.name,
                                            os.path.join(log_dir, "run.log")), flush=True)
     run_step("run", command, log_dir)
     with open(done_path, "w") as f:
@@ -165,14 +179,14 @@ def simulate(flags, field_dir, run_path, log_dir):
 def reread_steps(flags, field_dir, run_path):
     """(name, output that marks it done, command, files to drop after) for steps 2-4."""
     steps = []
-    record = os.path.join(flags.records_dir, flags.stem + ".h5")
+    record = os.path.join(flags.records_dir, flags.name + ".h5")
     steps.append(("record", record,
                   [flags.drum_reanalyse, "--run=" + run_path, "--output_run=" + record],
                   [record[:-3] + ".xdmf"]))
     for count in BLOCK_COUNTS:
         for index in range(1, count + 1):
             block = os.path.join(flags.records_dir, "blocks",
-                                 "%s_b%dof%d.h5" % (flags.stem, index, count))
+                                 "%s_b%dof%d.h5" % (flags.name, index, count))
             steps.append(("block_%dof%d" % (index, count), block,
                           [flags.drum_reanalyse, "--run=" + run_path,
                            "--sampling_block=%d/%d" % (index, count), "--output_run=" + block],
@@ -225,19 +239,20 @@ def reread(flags, field_dir, run_path, log_dir):
 def main(argv):
     flags = parse_flags(argv)
     validate(flags)
-    field_dir = os.path.join(flags.work_dir, flags.stem)
+    field_dir = os.path.join(flags.work_dir, flags.name)
     log_dir = os.path.join(field_dir, "logs")
     os.makedirs(log_dir, exist_ok=True)
-    run_path = os.path.join(field_dir, run_file_name(flags.config))
+    run_path = os.path.join(field_dir, run_file_name(flags.config) if flags.seed is None
+                            else flags.name + ".h5")
     try:
         simulate(flags, field_dir, run_path, log_dir)
     except StepFailed as error:
         fail(str(error))
     reread(flags, field_dir, run_path, log_dir)
     print("%s: record and blocks in %s; the frames' readings in %s/{c2.txt,wall_traction.txt}. "
-          "Window errors: block_spread.py %s" % (flags.stem, flags.records_dir, field_dir,
+          "Window errors: block_spread.py %s" % (flags.name, flags.records_dir, field_dir,
                                                  os.path.join(flags.records_dir,
-                                                              flags.stem + ".h5")))
+                                                              flags.name + ".h5")))
 
 
 if __name__ == "__main__":

@@ -10,6 +10,8 @@ import sys
 import tempfile
 import unittest
 
+import h5py
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 from drum_tables import read_results  # noqa: E402
@@ -120,6 +122,23 @@ class LiteFieldTest(unittest.TestCase):
         for table, digest in tables.items():
             self.assertEqual(sha256(resumed_run[:-3] + "." + table), digest, table)
 
+    def test_another_seed_is_another_realisation_under_its_own_name(self):
+        work, records = os.path.join(self.out, "seed3"), os.path.join(self.out, "seed3_records")
+        done = lite_field(work, records, "--seed=3")
+        self.assertEqual(done.returncode, 0, done.stdout + done.stderr)
+        name = STEM + "_seed3"
+        run_file = os.path.join(work, name, name + ".h5")
+        record = os.path.join(records, name + ".h5")
+        self.assertEqual(read_results(record), read_results(run_file))
+        for block in BLOCKS:
+            self.assertTrue(os.path.exists(
+                os.path.join(records, "blocks", block.replace(STEM, name) + ".h5")), block)
+        with h5py.File(record, "r") as f:
+            self.assertEqual(int(f["metadata"].attrs["seed"]), 3)
+        # Another fill: the same scalars, other values.
+        seed1 = read_results(self.record)
+        self.assertNotEqual(read_results(record)["surface_angle_deg"], seed1["surface_angle_deg"])
+
     def test_bad_flags_are_refused_by_name_and_make_nothing(self):
         empty = os.path.join(self.out, "refused")
         for flags, named in ((["--stem=drum_nowhere"], "--stem = 'drum_nowhere'"),
@@ -128,7 +147,11 @@ class LiteFieldTest(unittest.TestCase):
                              (["--checkpoint_interval_steps=10"],
                               "--checkpoint_interval_steps = 10: allowed 1000 or more"),
                              (["--set=output.checkpoint_interval_steps=5"],
-                              "give the checkpoint interval as --checkpoint_interval_steps"),
+                              "give output.checkpoint_interval_steps through "
+                              "--checkpoint_interval_steps"),
+                             (["--set=seed=3"], "give seed through --seed"),
+                             (["--set=output.path=x.h5"], "give output.path through --seed"),
+                             (["--seed=1"], "--seed = 1: allowed 2 or more"),
                              (["--set=seed=-1"], "seed")):
             refused = lite_field(empty, empty, *flags)
             self.assertNotEqual(refused.returncode, 0, flags)
