@@ -38,7 +38,6 @@ sys.path.insert(0, HERE)
 from drum_tables import read_text_format  # noqa: E402
 
 BLOCK_COUNTS = (2, 4)
-TABLES = ("profiles.csv", "boxes.csv", "surface.csv", "surface_profile.csv")
 LOG_TAIL_LINES = 15
 
 
