@@ -158,10 +158,11 @@ sh_binary(
     ] + glob(["configs/*.pbtxt"]),
 )
 
-# lite_field.py end to end on a short ci run: what it makes, resuming, redoing nothing twice.
+# lite_field.py end to end on short ci runs: what it makes, resuming, redoing nothing twice,
+# another seed and another fill (four short runs and their re-reads, about 3 min).
 sh_test(
     name = "lite_field_test",
-    size = "medium",
+    size = "large",
     srcs = ["lite_field_test.sh"],
     data = [
         ":drum_reanalyse",

@@ -4,13 +4,16 @@
 
     bazel run //studies/ch3_rotating_drum:lite_field -- --stem=drum_w21_mu0.6_w05.73_lite \\
         --work_dir=/abs/runs [--records_dir=/abs/records] [--threads=2] [--jobs=2] \\
-        [--checkpoint_interval_steps=60000] [--seed=2] [--set=path=value,...]
+        [--checkpoint_interval_steps=60000] [--seed=2 | --fill_seed=2] [--set=path=value,...]
 
 With --seed=N (N >= 2) the field is another realisation, named <stem>_seed<N> in every path
 below (as `drum_w21_mu0.4_w33.69_lite_seed2`): the seed draws the bead sizes, the fill and the
-glued wall beads. Steps, each skipped when its output is already there, so that the same command
-picks a field up again after the machine or the session stopped (a lite field takes 1-7 h on
-two cores):
+glued wall beads. With --fill_seed=N it is another fill of the same drum, named
+<stem>_fill<N>: the study's seed N redraws the free beads while every glued layer keeps the
+stock seed's beads (ParticleSource.seed set to it), as the experiment repeats its fills in one
+physical drum and as the stock fields at several wall frictions share one drum. Steps, each
+skipped when its output is already there, so that the same command picks a field up again after
+the machine or the session stopped (a lite field takes 1-7 h on two cores):
   1. run: `rotating_drum --config=configs/<stem>.pbtxt` into <work_dir>/<stem>/, checkpointed
      every --checkpoint_interval_steps steps and resumed from that checkpoint (`--restart`: the
      same bytes as an unbroken run, tests/checkpoint_restart_test) when one is there; the run
@@ -75,6 +78,9 @@ def parse_flags(argv):
     parser.add_argument("--seed", type=int, default=None,
                         help="another realisation of the field (>= 2; the seed draws the bead "
                              "sizes, the fill and the glued wall beads): named <stem>_seed<N>")
+    parser.add_argument("--fill_seed", type=int, default=None,
+                        help="another fill of the same drum (>= 2): the free beads redrawn, the "
+                             "glued layers kept; named <stem>_fill<N>")
     parser.add_argument("--set", default="", help="the run's --set overrides")
     parser.add_argument("--rotating_drum", required=True)
     parser.add_argument("--drum_reanalyse", required=True)
@@ -87,14 +93,23 @@ def parse_flags(argv):
         if value < low or (high is not None and value > high):
             fail("%s = %d: allowed %d%s" % (name, value, low,
                                             "-%d" % high if high is not None else " or more"))
-    if flags.seed is not None and flags.seed < 2:
-        fail("--seed = %d: allowed 2 or more (seed 1 is the stock config's: leave --seed out)"
-             % flags.seed)
+    for flag, value in (("--seed", flags.seed), ("--fill_seed", flags.fill_seed)):
+        if value is not None and value < 2:
+            fail("%s = %d: allowed 2 or more (seed 1 is the stock configs': leave %s out)"
+                 % (flag, value, flag))
+    if flags.seed is not None and flags.fill_seed is not None:
+        fail("--seed = %d and --fill_seed = %d: give one (a new drum, or a new fill of this one)"
+             % (flags.seed, flags.fill_seed))
+    seed_flags = "--seed or --fill_seed"
     for field, flag in (("output.checkpoint_interval_steps", "--checkpoint_interval_steps"),
-                        ("seed", "--seed"), ("output.path", "--seed")):
+                        ("seed", seed_flags), ("output.path", seed_flags)):
         if any(item.split("=")[0] == field for item in flags.set.split(",")):
             fail("--set = '%s': give %s through %s" % (flags.set, field, flag))
-    flags.name = flags.stem if flags.seed is None else "%s_seed%d" % (flags.stem, flags.seed)
+    flags.name = flags.stem
+    if flags.seed is not None:
+        flags.name = "%s_seed%d" % (flags.stem, flags.seed)
+    if flags.fill_seed is not None:
+        flags.name = "%s_fill%d" % (flags.stem, flags.fill_seed)
     flags.config = os.path.join(HERE, "configs", flags.stem + ".pbtxt")
     if os.sep in flags.stem or not os.path.isfile(flags.config):
         known = sorted(name[:-len(".pbtxt")] for name in os.listdir(os.path.join(HERE, "configs"))
@@ -109,9 +124,13 @@ def parse_flags(argv):
     return flags
 
 
-def run_file_name(config_path):
+def read_config(config_path):
     with open(config_path) as f:
-        output = read_text_format(f.read()).get("output", [{}])[0]
+        return read_text_format(f.read())
+
+
+def run_file_name(config_path):
+    output = read_config(config_path).get("output", [{}])[0]
     path = output.get("path", [""])[0]
     if not path.endswith(".h5"):
         fail("%s: output.path = '%s' must name a .h5 file" % (config_path, path))
@@ -138,10 +157,24 @@ def remove_if_there(path):
         os.remove(path)
 
 
+def glued_layers_kept(config_path):
+    """--set items that give each glued layer without a seed of its own the stock study seed,
+    so that its beads stay where the stock config puts them (granular/sim/build_system: a source
+    with seed s draws from Rng(s) as a seedless one does from the study's seed s)."""
+    config = read_config(config_path)
+    study_seed = int(config.get("seed", [0])[0])
+    return ["particles[%d].seed=%d" % (index, study_seed)
+            for index, source in enumerate(config.get("particles", []))
+            if "glued_layer" in source and not source.get("seed", [0])[0]]
+
+
 def overrides(flags):
     items = [flags.set] if flags.set else []
-    if flags.seed is not None:
-        items += ["seed=%d" % flags.seed, "output.path=%s.h5" % flags.name]
+    new_seed = flags.seed if flags.seed is not None else flags.fill_seed
+    if new_seed is not None:
+        items += ["seed=%d" % new_seed, "output.path=%s.h5" % flags.name]
+    if flags.fill_seed is not None:
+        items += glued_layers_kept(flags.config)
     items.append("output.checkpoint_interval_steps=%d" % flags.checkpoint_interval_steps)
     return ",".join(items)
 
@@ -241,7 +274,7 @@ def main(argv):
     field_dir = os.path.join(flags.work_dir, flags.name)
     log_dir = os.path.join(field_dir, "logs")
     os.makedirs(log_dir, exist_ok=True)
-    run_path = os.path.join(field_dir, run_file_name(flags.config) if flags.seed is None
+    run_path = os.path.join(field_dir, run_file_name(flags.config) if flags.name == flags.stem
                             else flags.name + ".h5")
     try:
         simulate(flags, field_dir, run_path, log_dir)

@@ -11,6 +11,7 @@ import tempfile
 import unittest
 
 import h5py
+import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
@@ -139,6 +140,34 @@ class LiteFieldTest(unittest.TestCase):
         seed1 = read_results(self.record)
         self.assertNotEqual(read_results(record)["surface_angle_deg"], seed1["surface_angle_deg"])
 
+    def test_another_fill_keeps_the_drums_glued_beads(self):
+        work, records = os.path.join(self.out, "fill3"), os.path.join(self.out, "fill3_records")
+        done = lite_field(work, records, "--fill_seed=3")
+        self.assertEqual(done.returncode, 0, done.stdout + done.stderr)
+        name = STEM + "_fill3"
+        run_file = os.path.join(work, name, name + ".h5")
+        self.assertTrue(os.path.exists(os.path.join(records, name + ".h5")))
+
+        def beads(path):
+            """Per bead, sorted: fixed or not, x, distance from the drum axis (x), radius; the
+            mantle's beads turn about the axis, so their angle is left out."""
+            with h5py.File(path, "r") as f:
+                frame = f["frames"][sorted(f["frames"])[0]]["particles"]
+                positions, radii = frame["positions"][()], frame["radii"][()]
+                fixed = frame["is_fixed"][()].astype(bool)
+            rows = np.round(np.column_stack([positions[:, 0], np.hypot(positions[:, 1],
+                                                                        positions[:, 2]),
+                                             radii]), 9)
+            return (sorted(map(tuple, rows[fixed])), sorted(map(tuple, rows[~fixed])))
+
+        glued, free = beads(run_file)
+        glued_seed1, free_seed1 = beads(self.run_file)
+        self.assertGreater(len(glued), 1000)
+        self.assertEqual(glued, glued_seed1)
+        self.assertNotEqual(free, free_seed1)
+        with h5py.File(run_file, "r") as f:
+            self.assertEqual(int(f["metadata"].attrs["seed"]), 3)
+
     def test_bad_flags_are_refused_by_name_and_make_nothing(self):
         empty = os.path.join(self.out, "refused")
         for flags, named in ((["--stem=drum_nowhere"], "--stem = 'drum_nowhere'"),
@@ -149,9 +178,12 @@ class LiteFieldTest(unittest.TestCase):
                              (["--set=output.checkpoint_interval_steps=5"],
                               "give output.checkpoint_interval_steps through "
                               "--checkpoint_interval_steps"),
-                             (["--set=seed=3"], "give seed through --seed"),
-                             (["--set=output.path=x.h5"], "give output.path through --seed"),
+                             (["--set=output.path=x.h5"],
+                              "give output.path through --seed or --fill_seed"),
                              (["--seed=1"], "--seed = 1: allowed 2 or more"),
+                             (["--fill_seed=0"], "--fill_seed = 0: allowed 2 or more"),
+                             (["--seed=2", "--fill_seed=2"], "give one"),
+                             (["--set=seed=3"], "give seed through --seed or --fill_seed"),
                              (["--set=seed=-1"], "seed")):
             refused = lite_field(empty, empty, *flags)
             self.assertNotEqual(refused.returncode, 0, flags)
