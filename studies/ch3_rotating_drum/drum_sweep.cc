@@ -186,14 +186,22 @@ std::string DrumSweepCaseLabel(const std::string& stem) {
     label = label.substr(0, at) + label.substr(end);
     break;
   }
-  // The seed part: "_seed" + digits, followed by "_" or the end.
-  const std::string seed = "_seed";
-  for (size_t at = label.find(seed); at != std::string::npos; at = label.find(seed, at + 1)) {
-    const size_t end = end_of_digits(label, at + seed.size());
-    if (end == at + seed.size() || !ends_part(label, end)) continue;
-    return label.substr(0, at) + label.substr(end);
+  // The seed part: "_seed" or "_fill" (lite_field --seed / --fill_seed: another realisation of
+  // the same case) + digits, followed by "_" or the end; the first one in the stem.
+  size_t seed_at = std::string::npos, seed_end = 0;
+  for (const std::string seed : {"_seed", "_fill"}) {
+    for (size_t at = label.find(seed); at != std::string::npos; at = label.find(seed, at + 1)) {
+      const size_t end = end_of_digits(label, at + seed.size());
+      if (end == at + seed.size() || !ends_part(label, end)) continue;
+      if (at < seed_at) {
+        seed_at = at;
+        seed_end = end;
+      }
+      break;
+    }
   }
-  return label;
+  if (seed_at == std::string::npos) return label;
+  return label.substr(0, seed_at) + label.substr(seed_end);
 }
 
 std::string DrumSweepFamilyLabel(const std::string& case_label) {

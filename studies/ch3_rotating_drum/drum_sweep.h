@@ -143,7 +143,8 @@ inline constexpr DrumSweepFrictionQuantity kDrumSweepFrictionQuantities[] = {
     {"surface_angle_deg", "-", "deg"}};
 
 // "drum_periodic_w33.69_ci" -> "drum_periodic_ci": drops the `_w<digits>.<digits>` speed part
-// and a `_seed<digits>` part; a stem without either is its own case.
+// and a `_seed<digits>` or `_fill<digits>` part (the first; another seed or fill of the case);
+// a stem without either is its own case.
 std::string DrumSweepCaseLabel(const std::string& stem);
 
 // "drum_w21_mu0.2_lite" -> "drum_w21_lite": drops a `_mu<digits>.<digits>` part followed by "_"

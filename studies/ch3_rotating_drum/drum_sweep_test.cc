@@ -57,7 +57,11 @@ TEST(DrumSweepTest, CaseLabelDropsOnlyTheSpeedAndTheSeed) {
       {"drum_periodic_w67.38_lite_seed2", "drum_periodic_lite"},
       {"drum_periodic_w67.38_seed12_lite", "drum_periodic_lite"},
       {"drum_periodic_w67.38_lite_seed", "drum_periodic_lite_seed"},  // no digits: not a seed
-      {"drum_periodic_w67.38_lite_seedless", "drum_periodic_lite_seedless"}};
+      {"drum_periodic_w67.38_lite_seedless", "drum_periodic_lite_seedless"},
+      {"drum_w21_mu0.2_w05.73_lite_fill2", "drum_w21_mu0.2_lite"},
+      {"drum_w21_mu0.2_w05.73_fill3_lite_seed2", "drum_w21_mu0.2_lite_seed2"},  // the first only
+      {"drum_w21_mu0.2_w05.73_lite_fill", "drum_w21_mu0.2_lite_fill"},
+      {"drum_w21_mu0.2_w05.73_lite_filled", "drum_w21_mu0.2_lite_filled"}};
   for (const auto& [stem, case_label] : stem_and_case) {
     EXPECT_EQ(DrumSweepCaseLabel(stem), case_label) << stem;
   }

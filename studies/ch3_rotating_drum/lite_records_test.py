@@ -154,7 +154,7 @@ class LiteRecordsTest(unittest.TestCase):
         self.assertEqual(len(cells), 30)
         recorded = set()
         for record in RECORDS:
-            match = re.match(r"drum_(.+)_w(\d+\.\d+)_lite(_seed\d+)?\.h5$",
+            match = re.match(r"drum_(.+)_w(\d+\.\d+)_lite(_seed\d+|_fill\d+)?\.h5$",
                              os.path.basename(record))
             self.assertIsNotNone(match, record)
             recorded.add((match.group(1), float(match.group(2))))

@@ -66,13 +66,13 @@ def rise_depth(z, delta_theta, z_surf, z_th, rise):
 
 
 _SPEED_PART = re.compile(r"_w[0-9]+\.[0-9]+(?=_|$)")
-_SEED_PART = re.compile(r"_seed[0-9]+(?=_|$)")
+_SEED_PART = re.compile(r"_(?:seed|fill)[0-9]+(?=_|$)")
 
 
 def case_label(run):
     """drum_sweep's case of a run (DrumSweepCaseLabel): its stem without the first speed part
-    `_w<digits>.<digits>` and then the first seed part `_seed<digits>`, each followed by `_` or
-    the end."""
+    `_w<digits>.<digits>` and then the first seed part `_seed<digits>` or `_fill<digits>`, each
+    followed by `_` or the end."""
     stem = os.path.basename(run_stem(run))
     return _SEED_PART.sub("", _SPEED_PART.sub("", stem, count=1), count=1)
 

@@ -93,7 +93,11 @@ class RiseDepthTest(unittest.TestCase):
                 ("drum_periodic_w67.38_lite_seed2", "drum_periodic_lite"),
                 ("drum_periodic_w67.38_seed12_lite", "drum_periodic_lite"),
                 ("drum_periodic_w67.38_lite_seed", "drum_periodic_lite_seed"),
-                ("drum_periodic_w67.38_lite_seedless", "drum_periodic_lite_seedless")):
+                ("drum_periodic_w67.38_lite_seedless", "drum_periodic_lite_seedless"),
+                ("drum_w21_mu0.2_w05.73_lite_fill2", "drum_w21_mu0.2_lite"),
+                ("drum_w21_mu0.2_w05.73_fill3_lite_seed2", "drum_w21_mu0.2_lite_seed2"),
+                ("drum_w21_mu0.2_w05.73_lite_fill", "drum_w21_mu0.2_lite_fill"),
+                ("drum_w21_mu0.2_w05.73_lite_filled", "drum_w21_mu0.2_lite_filled")):
             with self.subTest(stem=stem):
                 self.assertEqual(z2_rise.case_label("/some/dir/%s.h5" % stem), case)
 
