@@ -154,6 +154,7 @@ sh_binary(
         "//studies/appC_calibration:drum_calibration",
         "drum_tables.py",
         "lite_field.py",
+        "plot_drum.py",
         "wall_traction.py",
     ] + glob(["configs/*.pbtxt"]),
 )
@@ -172,6 +173,7 @@ sh_test(
         "drum_tables.py",
         "lite_field.py",
         "lite_field_test.py",
+        "plot_drum.py",
         "wall_traction.py",
     ],
 )

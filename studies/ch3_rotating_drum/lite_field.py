@@ -23,8 +23,10 @@ the machine or the session stopped (a lite field takes 1-7 h on two cores):
      into <records_dir>/blocks/<stem>_b<k>of<n>.h5 (README "Window to window");
   4. the readings that need the frames, which a record does not keep, into <work_dir>/<stem>/:
      App. C.2's glass-side θ_d and surface velocity (`drum_calibration --reanalyse`, c2/ and
-     c2.txt) and the walls' traction (`wall_traction.py`, wall_traction.txt).
-The records and blocks get no .xdmf (they have no frames to view). Steps 2-4 run --jobs at a
+     c2.txt) and the walls' traction (`wall_traction.py`, wall_traction.txt);
+  5. the field's figures beside the run (`plot_drum.py`: Figs. 3.3, 3.5(a), C.4, C.5 as PNG),
+     listed in <work_dir>/<stem>/figures.txt.
+The records and blocks get no .xdmf (they have no frames to view). Steps 2-5 run --jobs at a
 time, one thread each. Each step's output goes to <work_dir>/<stem>/logs/<step>.log; a failed
 step stops the script with its name and the log's tail, and leaves nothing it half wrote (every
 tool writes its files atomically). The config with its --set is checked by the engine
@@ -32,6 +34,7 @@ tool writes its files atomically). The config with its --set is checked by the e
 """
 import argparse
 import concurrent.futures
+import glob
 import os
 import subprocess
 import sys
@@ -41,6 +44,8 @@ sys.path.insert(0, HERE)
 from drum_tables import read_text_format  # noqa: E402
 
 BLOCK_COUNTS = (2, 4)
+# Steps whose tool prints its result rather than writing a file that marks it done.
+PRINTOUT_STEPS = ("c2", "wall_traction", "figures")
 LOG_TAIL_LINES = 15
 
 
@@ -72,7 +77,7 @@ def parse_flags(argv):
                              "under `bazel run`")
     parser.add_argument("--threads", type=int, default=2, help="the run's threads, 1-64")
     parser.add_argument("--jobs", type=int, default=2,
-                        help="re-reads at a time for steps 2-4, 1-16")
+                        help="re-reads at a time for steps 2-5, 1-16")
     parser.add_argument("--checkpoint_interval_steps", type=int, default=60000,
                         help="steps between checkpoints, >= 1000")
     parser.add_argument("--seed", type=int, default=None,
@@ -209,7 +214,7 @@ def simulate(flags, field_dir, run_path, log_dir):
 
 
 def reread_steps(flags, field_dir, run_path):
-    """(name, output that marks it done, command, files to drop after) for steps 2-4."""
+    """(name, output that marks it done, command, files to drop after) for steps 2-5."""
     steps = []
     record = os.path.join(flags.records_dir, flags.name + ".h5")
     steps.append(("record", record,
@@ -229,6 +234,9 @@ def reread_steps(flags, field_dir, run_path):
                   []))
     steps.append(("wall_traction", os.path.join(field_dir, "wall_traction.txt"),
                   ["/usr/bin/python3", os.path.join(HERE, "wall_traction.py"), run_path], []))
+    # plot_drum.py draws beside the run file, not into the records' folder.
+    steps.append(("figures", os.path.join(field_dir, "figures.txt"),
+                  ["/usr/bin/python3", os.path.join(HERE, "plot_drum.py"), run_path], []))
     return steps
 
 
@@ -239,6 +247,8 @@ def reread(flags, field_dir, run_path, log_dir):
     for name, output, command, drop in reread_steps(flags, field_dir, run_path):
         if os.path.exists(output):
             print("%s: done before (%s)" % (name, output))
+            for path in drop:  # a step stopped between its output and this
+                remove_if_there(path)
         else:
             pending.append((name, output, command, drop))
 
@@ -247,11 +257,13 @@ def reread(flags, field_dir, run_path, log_dir):
         log_path = run_step(name, command, log_dir, env)
         for path in drop:
             remove_if_there(path)
-        if name in ("c2", "wall_traction"):
-            # Their printout is the reading; written last, under a temporary name, so that a
-            # stopped step is redone rather than taken as done.
+        if name in PRINTOUT_STEPS:
+            # The printout (for the figures, the PNGs drawn) marks the step done; written last,
+            # under a temporary name, so that a stopped step is redone rather than taken as done.
             with open(log_path) as log:
                 body = "".join(log.readlines()[1:])
+            if name == "figures":
+                body += "".join(path + "\n" for path in sorted(glob.glob(run_path[:-3] + ".*.png")))
             with open(output + ".tmp", "w") as f:
                 f.write(body)
             os.replace(output + ".tmp", output)

@@ -56,7 +56,8 @@ class LiteFieldTest(unittest.TestCase):
         cls.record = os.path.join(cls.records, STEM + ".h5")
         cls.blocks = [os.path.join(cls.records, "blocks", name + ".h5") for name in BLOCKS]
         cls.frame_readings = [os.path.join(cls.field, "c2.txt"),
-                              os.path.join(cls.field, "wall_traction.txt")]
+                              os.path.join(cls.field, "wall_traction.txt"),
+                              os.path.join(cls.field, "figures.txt")]
 
     def outputs(self):
         return [self.run_file, self.record] + self.blocks + self.frame_readings
@@ -79,6 +80,13 @@ class LiteFieldTest(unittest.TestCase):
             self.assertIn("theta_d_deg", f.read())
         with open(self.frame_readings[1]) as f:
             self.assertIn("front", f.read())
+        with open(self.frame_readings[2]) as f:
+            figures = f.read().split()
+        self.assertIn(self.run_file[:-3] + ".profiles.png", figures)
+        self.assertIn(self.run_file[:-3] + ".mu_i.png", figures)
+        for figure in figures:
+            with open(figure, "rb") as png:
+                self.assertEqual(png.read(8), b"\x89PNG\r\n\x1a\n", figure)
         self.assertTrue(os.path.exists(os.path.join(self.field, "run.done")))
         self.assertTrue(os.path.exists(os.path.join(self.field, STEM + ".ckpt")),
                         "no checkpoint was written, so resuming is not under test")
