@@ -4,7 +4,9 @@
 //   bazel run //analysis:granular_analyze -- <command> <run.h5> [--flags]
 //
 // Commands (every per-frame command honours --first_frame, --last_frame, --frame_stride):
-//   stress        σ, P, τ, μ per frame over --box_center/--box_size (world; default: domain)
+//   stress        σ, P, τ, μ per frame over --box_center/--box_size (world; default: the
+//                 particle space of coarse_grain: the domain box with its faces on the
+//                 run's stationary plane walls, or --voronoi_min/--voronoi_max)
 //   fabric        χ^c, χ^f principal data, θ_c, θ_f in the (--plane_u, --plane_v) plane, δθ
 //   coordination  ⟨Z⟩ per frame (non-fixed particles)
 //   polar         polar diagram (--bins) of the last selected frame in the plane
@@ -61,8 +63,12 @@ ABSL_FLAG(std::string, csv, "", "Write the main table to this CSV file as well."
 ABSL_FLAG(int, first_frame, 0, "First frame to analyse.");
 ABSL_FLAG(int, last_frame, -1, "Last frame to analyse (-1: the last one).");
 ABSL_FLAG(int, frame_stride, 1, "Analyse every n-th frame.");
-ABSL_FLAG(std::string, box_center, "", "Region centre x,y,z [m] (world); empty: domain.");
-ABSL_FLAG(std::string, box_size, "", "Region edge lengths x,y,z [m] (world); empty: domain.");
+ABSL_FLAG(std::string, box_center, "",
+          "Region centre x,y,z [m] (world); empty: the domain box (stress: the particle "
+          "space, see --voronoi_min).");
+ABSL_FLAG(std::string, box_size, "",
+          "Region edge lengths x,y,z [m] (world); empty: the domain box (stress: the particle "
+          "space, see --voronoi_min).");
 ABSL_FLAG(std::string, plane_u, "1,0,0", "First in-plane axis for angles (world).");
 ABSL_FLAG(std::string, plane_v, "0,0,1", "Second in-plane axis for angles (world).");
 ABSL_FLAG(double, degeneracy_tolerance, granular::analysis::kDefaultDegeneracyTolerance,
@@ -92,7 +98,8 @@ ABSL_FLAG(double, max_depth_d, 100.0, "coarse_grain / wall_velocity: deepest gri
 ABSL_FLAG(bool, voronoi, true, "coarse_grain: compute φ from the radical Voronoi tessellation.");
 ABSL_FLAG(std::string, voronoi_min, "",
           "coarse_grain: low corner x,y,z [m] (world) of the particle space (the Voronoi "
-          "container, which also bounds the boxes' volumes for sigma); empty: the run's domain "
+          "container, which also bounds the boxes' volumes for sigma; stress without a box: "
+          "its region and volume); empty: the run's domain "
           "box (with --voronoi_walls, its faces on the run's flat walls). A non-periodic face "
           "clips the cells there: put it on a flat wall (the drum's rear plane, its front glass) "
           "so that the beads against the wall get cells bounded by it, not reaching to the "
@@ -102,7 +109,7 @@ ABSL_FLAG(std::string, voronoi_max, "",
           "run's domain box (see --voronoi_min). On a periodic axis the two corners also set "
           "the period the cells wrap with: give the run's domain box values on that axis.");
 ABSL_FLAG(bool, voronoi_walls, true,
-          "coarse_grain, without --voronoi_min/--voronoi_max: move the domain box's "
+          "coarse_grain and stress, without --voronoi_min/--voronoi_max: move the domain box's "
           "non-periodic faces in to the plane walls along them that stay put in the config the "
           "run stored (a drum's rear plane and front glass), as the ch3 study does; false: the "
           "domain box as it is.");
@@ -176,28 +183,6 @@ absl::StatusOr<Frame> FrameFromFlags() {
   ASSIGN_OR_RETURN(frame.angular_velocity_W,
                    ParseVector("frame_angular_velocity", absl::GetFlag(FLAGS_frame_angular_velocity)));
   return frame;
-}
-
-absl::Status RunStress(const RunReader& reader) {
-  ASSIGN_OR_RETURN(const std::vector<int> frames, SelectedFrames(reader));
-  Table table({"frame", "time_s", "contacts", "P_Pa", "tau_Pa", "mu", "sxx_Pa", "syy_Pa", "szz_Pa",
-               "sxy_Pa", "sxz_Pa", "syz_Pa"});
-  for (const int i : frames) {
-    ASSIGN_OR_RETURN(const Snapshot snapshot, reader.ReadFrame(i));
-    ASSIGN_OR_RETURN(const Region region, RegionFromFlags(snapshot));
-    ASSIGN_OR_RETURN(const std::vector<int> contacts, ContactsInRegion(snapshot, region));
-    const absl::StatusOr<Eigen::Matrix3d> sigma = HomogenisedStress(snapshot, region);
-    if (!sigma.ok()) {
-      std::cerr << "frame " << i << ": " << sigma.status().message() << "\n";
-      table.AddRow({double(i), snapshot.time, double(contacts.size()), {}, {}, {}, {}, {}, {}, {}, {}, {}});
-      continue;
-    }
-    ASSIGN_OR_RETURN(const StressInvariants inv, ComputeStressInvariants(*sigma, snapshot.dimension));
-    const Eigen::Matrix3d& s = *sigma;
-    table.AddRow({double(i), snapshot.time, double(contacts.size()), inv.pressure, inv.shear_stress,
-                  inv.friction_ratio, s(0, 0), s(1, 1), s(2, 2), s(0, 1), s(0, 2), s(1, 2)});
-  }
-  return Emit(table);
 }
 
 absl::Status RunFabric(const RunReader& reader) {
@@ -374,15 +359,60 @@ absl::StatusOr<std::optional<VoronoiContainer>> VoronoiContainerFor(const RunRea
         source = "the run's domain box (no stationary plane wall along a face)";
       }
     } else {
-      std::cerr << "coarse_grain: the run's stored config does not read as a Study ("
+      std::cerr << "granular_analyze: the run's stored config does not read as a Study ("
                 << study.status().message()
                 << "); the Voronoi container is the domain box: give its faces on the flat walls "
                    "with --voronoi_min / --voronoi_max\n";
     }
   }
-  std::cout << "particle space (Voronoi cells, box volumes of sigma): " << source << ", "
+  std::cout << "particle space (Voronoi cells, volumes of sigma): " << source << ", "
             << DescribeContainer(chosen.value_or(box)) << "\n";
   return chosen;
+}
+
+// Without --box_center/--box_size σ's region is the particle space coarse_grain uses, so that
+// a run's σ is not diluted by the empty margin between a flat wall and the domain box beyond it
+// (the contacts there are missing, not zero-force). A domain box with no wall on a face is
+// taken frame by frame, as it may move.
+absl::Status RunStress(const RunReader& reader) {
+  ASSIGN_OR_RETURN(const std::vector<int> frames, SelectedFrames(reader));
+  std::optional<Region> particle_space;
+  if (absl::GetFlag(FLAGS_box_center).empty() && absl::GetFlag(FLAGS_box_size).empty()) {
+    ASSIGN_OR_RETURN(const Snapshot first, reader.ReadFrame(frames.front()));
+    ASSIGN_OR_RETURN(const std::optional<VoronoiContainer> container,
+                     VoronoiContainerFor(reader, first));
+    if (container) {
+      particle_space.emplace();
+      particle_space->center_F = 0.5 * (container->min + container->max);
+      particle_space->size_F = container->max - container->min;
+    }
+  }
+  Table table({"frame", "time_s", "contacts", "P_Pa", "tau_Pa", "mu", "sxx_Pa", "syy_Pa", "szz_Pa",
+               "sxy_Pa", "sxz_Pa", "syz_Pa", "volume_m3"});
+  for (const int i : frames) {
+    ASSIGN_OR_RETURN(const Snapshot snapshot, reader.ReadFrame(i));
+    Region region;
+    if (particle_space) {
+      region = *particle_space;
+    } else {
+      ASSIGN_OR_RETURN(region, RegionFromFlags(snapshot));
+    }
+    const double volume = region.Measure(snapshot.dimension);
+    ASSIGN_OR_RETURN(const std::vector<int> contacts, ContactsInRegion(snapshot, region));
+    const absl::StatusOr<Eigen::Matrix3d> sigma = HomogenisedStress(snapshot, region);
+    if (!sigma.ok()) {
+      std::cerr << "frame " << i << ": " << sigma.status().message() << "\n";
+      table.AddRow({double(i), snapshot.time, double(contacts.size()), {}, {}, {}, {}, {}, {}, {},
+                    {}, {}, volume});
+      continue;
+    }
+    ASSIGN_OR_RETURN(const StressInvariants inv, ComputeStressInvariants(*sigma, snapshot.dimension));
+    const Eigen::Matrix3d& s = *sigma;
+    table.AddRow({double(i), snapshot.time, double(contacts.size()), inv.pressure,
+                  inv.shear_stress, inv.friction_ratio, s(0, 0), s(1, 1), s(2, 2), s(0, 1),
+                  s(0, 2), s(1, 2), volume});
+  }
+  return Emit(table);
 }
 
 absl::Status RunCoarseGrain(const RunReader& reader) {

@@ -40,9 +40,11 @@ void WriteOneFrameRun(const std::string& run, const Snapshot& snapshot) {
   WriteRun(run, {snapshot});
 }
 
-TEST(GranularAnalyzeTest, StressOfHydrostaticFrame) {
-  const std::string dir = std::getenv("TEST_TMPDIR");
-  const std::string run = dir + "/run.h5";
+// The hydrostatic frame: one particle at the origin, six contacts along ±x, ±y, ±z carrying
+// kForce at branch length kSpacing, in the domain box [−1, 1] mm on every axis (V = 8e-9 m³).
+constexpr double kForce = 1e-3, kSpacing = 1e-3;
+
+Snapshot HydrostaticFrame() {
   Snapshot snapshot;
   snapshot.domain_min = Eigen::Vector3d::Constant(-1e-3);
   snapshot.domain_max = Eigen::Vector3d::Constant(1e-3);  // V = 8e-9 m^3
@@ -56,7 +58,6 @@ TEST(GranularAnalyzeTest, StressOfHydrostaticFrame) {
   snapshot.particles.shape_ids = {-1};
   snapshot.particles.material_ids = {0};
   snapshot.particles.is_fixed = {0};
-  constexpr double kForce = 1e-3, kSpacing = 1e-3;
   for (int axis = 0; axis < 3; ++axis) {
     for (const double sign : {-1.0, 1.0}) {
       const Eigen::Vector3d e = sign * Eigen::Vector3d::Unit(axis);
@@ -71,7 +72,13 @@ TEST(GranularAnalyzeTest, StressOfHydrostaticFrame) {
       c.branch_vectors.push_back(kSpacing * e);
     }
   }
-  ASSERT_NO_FATAL_FAILURE(WriteOneFrameRun(run, snapshot));
+  return snapshot;
+}
+
+TEST(GranularAnalyzeTest, StressOfHydrostaticFrame) {
+  const std::string dir = std::getenv("TEST_TMPDIR");
+  const std::string run = dir + "/run.h5";
+  ASSERT_NO_FATAL_FAILURE(WriteOneFrameRun(run, HydrostaticFrame()));
 
   const std::string csv = dir + "/stress.csv";
   const std::string command = absl::StrCat("analysis/granular_analyze stress ", run,
@@ -83,10 +90,11 @@ TEST(GranularAnalyzeTest, StressOfHydrostaticFrame) {
   const std::vector<std::string> lines = absl::StrSplit(table, '\n');
   ASSERT_GE(lines.size(), 2u) << table;
   const std::vector<std::string> fields = absl::StrSplit(lines[1], ',');
-  ASSERT_EQ(fields.size(), 12u) << table;
+  ASSERT_EQ(fields.size(), 13u) << table;
   EXPECT_EQ(fields[2], "6");
   EXPECT_NEAR(std::stod(fields[3]), 250.0, 1e-12 * 250.0);  // round-off of 6 terms
   EXPECT_NEAR(std::stod(fields[4]), 0.0, 1e-12 * 250.0);
+  EXPECT_NEAR(std::stod(fields[12]), 8e-9, 1e-12 * 8e-9);  // V, the last column
 }
 
 // Five layers of a simple cubic packing (1 mm spheres, spacing a = 1.25 mm) between flat walls
@@ -148,6 +156,41 @@ std::vector<double> CsvColumn(const std::string& csv, const std::string& name) {
     values.push_back(std::stod(fields[column]));
   }
   return values;
+}
+
+// The same frame in a run that stored its config, with flat walls at x = ±0.5 mm that stay put:
+// without a box, σ's region is the particle space between them (V = 4e-9 m³, P = 500 Pa), not
+// the domain box reaching 0.5 mm past each; --voronoi_walls=false keeps the domain box and a
+// given box is taken as given.
+TEST(GranularAnalyzeTest, StressWithoutABoxEndsAtTheRunsFlatWalls) {
+  const std::string dir = std::getenv("TEST_TMPDIR");
+  const std::string run = dir + "/walled_stress.h5";
+  const std::string config =
+      "domain { min_m { x: -1e-3 y: -1e-3 z: -1e-3 } max_m { x: 1e-3 y: 1e-3 z: 1e-3 } }\n"
+      "walls { name: \"left\" plane { point_m { x: -0.5e-3 } normal { x: 1 } } }\n"
+      "walls { name: \"right\" plane { point_m { x: 0.5e-3 } normal { x: -1 } } }\n";
+  ASSERT_NO_FATAL_FAILURE(WriteRun(run, {HydrostaticFrame()}, config));
+  struct Case {
+    std::string flags;
+    double volume_m3;
+  };
+  const std::vector<Case> cases = {{"", 4e-9},
+                                   {" --voronoi_walls=false", 8e-9},
+                                   {" --box_center=0,0,0 --box_size=1.5e-3,2e-3,2e-3", 6e-9}};
+  for (const Case& c : cases) {
+    const std::string csv = dir + "/walled_stress.csv";
+    const std::string command = absl::StrCat("analysis/granular_analyze stress ", run, c.flags,
+                                             " --csv=", csv, " > ", dir, "/stdout.txt 2>&1");
+    ASSERT_EQ(std::system(command.c_str()), 0) << ReadAll(dir + "/stdout.txt");
+    const std::vector<double> pressures = CsvColumn(csv, "P_Pa");
+    const std::vector<double> volumes = CsvColumn(csv, "volume_m3");
+    ASSERT_EQ(pressures.size(), 1u) << ReadAll(csv);
+    ASSERT_EQ(volumes.size(), 1u) << ReadAll(csv);
+    EXPECT_NEAR(volumes[0], c.volume_m3, 1e-12 * c.volume_m3) << c.flags;
+    // P = 2 F l / V over the six contacts, all inside each region.
+    const double pressure = 2.0 * kForce * kSpacing / c.volume_m3;
+    EXPECT_NEAR(pressures[0], pressure, 1e-12 * pressure) << c.flags;
+  }
 }
 
 TEST(GranularAnalyzeTest, CoarseGrainVolumeFractionInAContainerOnTheWalls) {
