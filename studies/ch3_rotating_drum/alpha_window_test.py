@@ -131,6 +131,11 @@ class KeptBlocksTest(unittest.TestCase):
             for band in alpha_window.BANDS:
                 with self.subTest(record=os.path.basename(record), band=band):
                     alphas = [alpha[band] for _, alpha, _ in windows]
+                    if "alpha_%s_deg" % band not in layers:
+                        # The engine leaves out a band with no box (the narrow 67.38 °/s
+                        # field's z_th lies below its z_3): no window may read one either.
+                        self.assertTrue(all(np.isnan(alphas)), alphas)
+                        continue
                     self.assertEqual(alphas, sorted(alphas), "longest window first")
                     self.assertEqual(len(set(alphas)), len(alphas))
                     # The whole window is the upper bound, the engine's own scalar.

@@ -55,20 +55,27 @@ def read_results(run):
         return {key: float(f["results"][key][()]) for key in f["results"]}
 
 
-def runs_and_flag(args, flag, allowed, script, usage):
-    """The run files among a script's arguments and the value of its one flag (None if not
-    given); an unknown flag or no run exits, naming what is allowed."""
-    value, runs = None, []
+def runs_and_flags(args, flags, allowed, script, usage):
+    """The run files among a script's arguments and {flag: value} for the flags given (each of
+    `flags`, as "--name"); an unknown flag or no run exits, naming what is allowed."""
+    values, runs = {}, []
     for arg in args:
-        if arg.startswith(flag + "="):
-            value = arg.split("=", 1)[1]
+        name = arg.split("=", 1)[0]
+        if name in flags and "=" in arg:
+            values[name] = arg.split("=", 1)[1]
         elif arg.startswith("--"):
             sys.exit("%s: unknown flag %s (allowed: %s)" % (script, arg, allowed))
         else:
             runs.append(arg)
     if not runs:
         sys.exit(usage)
-    return value, runs
+    return values, runs
+
+
+def runs_and_flag(args, flag, allowed, script, usage):
+    """runs_and_flags for a script with one flag: its value (None if not given) and the runs."""
+    values, runs = runs_and_flags(args, (flag,), allowed, script, usage)
+    return values.get(flag), runs
 
 
 def positive_number(text, script, flag, allowed):

@@ -4,9 +4,12 @@ runs can be set side by side at equal I: the thesis finds "the one-to-one relati
 and I holds reasonably well, except for cases with W/d̄ ≃ 10".
 
     /usr/bin/python3 studies/ch3_rotating_drum/phi_i.py out/<dir>/<stem>.h5 [...] \
-        [--levels=1e-3,3e-3,1e-2,3e-2,0.1]
+        [--levels=1e-3,3e-3,1e-2,3e-2,0.1] [--columns=-1,1]
 
-Per run, from <stem>.profiles.csv and the run's z_surf:
+Per run, from <stem>.profiles.csv (the drum-width averages) and the run's z_surf, or with
+--columns=lo,hi from the mean over the grid columns lo <= x/d̄ <= hi of <stem>.boxes.csv (the
+width average is that mean over every column, so a narrow drum's wall columns can be told from
+its centre):
   * the rows from z_surf down, as long as I falls from row to row: I decreases with depth
     through the flowing layer, and the first row where it does not (the creep layer's noise,
     or the bottom) ends the branch, so each I on it names one depth;
@@ -20,7 +23,7 @@ import sys
 
 import numpy as np
 
-from drum_tables import read_csv, read_results, run_stem, runs_and_flag
+from drum_tables import read_csv, read_results, run_stem, runs_and_flags
 
 DEFAULT_LEVELS = (1e-3, 3e-3, 1e-2, 3e-2, 0.1)
 
@@ -67,23 +70,60 @@ def phi_at(log_i, phi, levels):
             for level in levels]
 
 
-def read_run(run, levels):
+def parse_columns(text):
+    """The --columns value: lo,hi in d̄ with lo <= hi; anything else exits naming the flag."""
+    try:
+        bounds = [float(part) for part in text.split(",")]
+    except ValueError:
+        bounds = []
+    if len(bounds) != 2 or not all(np.isfinite(bounds)) or bounds[0] > bounds[1]:
+        sys.exit("phi_i.py: --columns=%s: allowed is lo,hi (grid x in d̄, lo <= hi)" % text)
+    return bounds
+
+
+def column_profile(boxes, columns):
+    """(z, I, φ) per grid row: the means over the boxes with columns[0] <= x/d̄ <= columns[1]
+    (boxes without a value skipped, as the width average skips them); None when no column lies
+    in the range."""
+    inside = (boxes["x_over_d"] >= columns[0]) & (boxes["x_over_d"] <= columns[1])
+    if not np.any(inside):
+        return None
+    rows = np.unique(boxes["z_over_d"][inside])
+    inertial, phi = [], []
+    for z in rows:
+        in_row = inside & (boxes["z_over_d"] == z)
+        for values, out in ((boxes["inertial_number"], inertial), (boxes["volume_fraction"], phi)):
+            finite = values[in_row][np.isfinite(values[in_row])]
+            out.append(finite.mean() if finite.size else np.nan)
+    return rows, np.array(inertial), np.array(phi)
+
+
+def read_run(run, levels, columns=None):
     results = read_results(run)
-    profiles = read_csv(run_stem(run) + ".profiles.csv")
-    log_i, phi = falling_branch(profiles["z_over_d"], profiles["inertial_number"],
-                                profiles["volume_fraction"], results["z_surf_diameters"])
-    return phi_at(log_i, phi, levels)
+    if columns is None:
+        profiles = read_csv(run_stem(run) + ".profiles.csv")
+        z, inertial, phi = (profiles["z_over_d"], profiles["inertial_number"],
+                            profiles["volume_fraction"])
+    else:
+        profile = column_profile(read_csv(run_stem(run) + ".boxes.csv"), columns)
+        if profile is None:
+            sys.exit("phi_i.py: %s has no grid column in --columns=%g,%g"
+                     % (run, columns[0], columns[1]))
+        z, inertial, phi = profile
+    log_i, branch_phi = falling_branch(z, inertial, phi, results["z_surf_diameters"])
+    return phi_at(log_i, branch_phi, levels)
 
 
 def main(argv):
-    levels_text, runs = runs_and_flag(argv, "--levels", "--levels=<I>,<I>,...", "phi_i.py",
-                                      __doc__)
-    levels = DEFAULT_LEVELS if levels_text is None else parse_levels(levels_text)
+    flags, runs = runs_and_flags(argv, ("--levels", "--columns"),
+                                 "--levels=<I>,<I>,..., --columns=<lo>,<hi>", "phi_i.py", __doc__)
+    levels = DEFAULT_LEVELS if "--levels" not in flags else parse_levels(flags["--levels"])
+    columns = parse_columns(flags["--columns"]) if "--columns" in flags else None
     width = max(len(os.path.basename(run_stem(run))) for run in runs)
     print("%-*s  %s" % (width, "phi at I =", "  ".join("%8.3g" % level for level in levels)))
     table = []
     for run in runs:
-        table.append(read_run(run, levels))
+        table.append(read_run(run, levels, columns))
         print("%-*s  %s" % (width, os.path.basename(run_stem(run)),
                             "  ".join("%8.4f" % value for value in table[-1])))
     if len(runs) >= 2:

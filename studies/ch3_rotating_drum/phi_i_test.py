@@ -82,5 +82,50 @@ class PhiAtInertialNumberTest(unittest.TestCase):
             self.assertTrue(all(0.4 < v < 0.7 for v in values), line)
 
 
+class ColumnsTest(unittest.TestCase):
+    def test_columns_average_only_the_boxes_in_their_range(self):
+        # Four columns x = −1, 0, 1, 2 d̄ on the log-linear profile; the wall column x = 2 d̄
+        # reads φ 0.05 lower and has an empty box at z = 4 d̄, which is skipped, not read as 0.
+        inertial, phi = profile()
+        xs = np.repeat([-1.0, 0.0, 1.0, 2.0], Z.size)
+        boxes = {"x_over_d": xs, "z_over_d": np.tile(Z, 4),
+                 "inertial_number": np.tile(inertial, 4),
+                 "volume_fraction": np.concatenate([phi, phi, phi, phi - 0.05])}
+        boxes["volume_fraction"][(xs == 2.0) & (boxes["z_over_d"] == 4.0)] = np.nan
+        for columns, offset in (((-1.0, 1.0), 0.0), ((2.0, 2.0), -0.05), ((-5.0, 5.0), -0.0125)):
+            with self.subTest(columns=columns):
+                z, rows_i, rows_phi = phi_i.column_profile(boxes, columns)
+                np.testing.assert_array_equal(z, Z)
+                np.testing.assert_allclose(rows_i, inertial, rtol=1e-15)
+                expected = phi + offset
+                if columns == (-5.0, 5.0):
+                    expected[Z == 4.0] = phi[Z == 4.0]  # three columns there, all interior
+                if columns == (2.0, 2.0):
+                    expected[Z == 4.0] = np.nan  # its one box there is empty
+                np.testing.assert_allclose(rows_phi, expected, atol=1e-15)
+        self.assertIsNone(phi_i.column_profile(boxes, (3.0, 4.0)))
+
+    def test_every_column_is_the_width_average_of_each_record(self):
+        # The engine's drum-width average is the mean over the boxes of a row: read over all
+        # columns, the boxes give each kept record's profile reading to round-off.
+        records = sorted(glob.glob(os.path.join(HERE, "lite_records", "*.h5")))
+        self.assertGreater(len(records), 1)
+        for record in records:
+            with self.subTest(record=os.path.basename(record)):
+                whole = phi_i.read_run(record, phi_i.DEFAULT_LEVELS)
+                columns = phi_i.read_run(record, phi_i.DEFAULT_LEVELS, (-100.0, 100.0))
+                np.testing.assert_allclose(columns, whole, atol=1e-12)
+
+    def test_bad_columns_are_refused_by_name(self):
+        for text in ("1,-1", "1", "a,b", "0,inf", "1,2,3"):
+            with self.subTest(columns=text), self.assertRaises(SystemExit) as refused:
+                phi_i.parse_columns(text)
+            self.assertIn("--columns=%s" % text, str(refused.exception))
+        self.assertEqual(phi_i.parse_columns("-1,1"), [-1.0, 1.0])
+        with self.assertRaises(SystemExit) as refused:
+            phi_i.main(["--columns=1,-1", "any.h5"])
+        self.assertIn("--columns=1,-1", str(refused.exception))
+
+
 if __name__ == "__main__":
     unittest.main()
