@@ -131,12 +131,18 @@ class LiteFieldTest(unittest.TestCase):
         for table, digest in tables.items():
             self.assertEqual(sha256(resumed_run[:-3] + "." + table), digest, table)
 
-    def test_another_seed_is_another_realisation_under_its_own_name(self):
-        work, records = os.path.join(self.out, "seed3"), os.path.join(self.out, "seed3_records")
-        done = lite_field(work, records, "--seed=3")
+    def variant(self, flag, suffix):
+        """lite_field with one more flag into folders of its own: the field's name (<stem>
+        with the suffix), its run file and its records folder; the call must succeed."""
+        work = os.path.join(self.out, suffix.strip("_"))
+        records = work + "_records"
+        done = lite_field(work, records, flag)
         self.assertEqual(done.returncode, 0, done.stdout + done.stderr)
-        name = STEM + "_seed3"
-        run_file = os.path.join(work, name, name + ".h5")
+        name = STEM + suffix
+        return name, os.path.join(work, name, name + ".h5"), records
+
+    def test_another_seed_is_another_realisation_under_its_own_name(self):
+        name, run_file, records = self.variant("--seed=3", "_seed3")
         record = os.path.join(records, name + ".h5")
         self.assertEqual(read_results(record), read_results(run_file))
         for block in BLOCKS:
@@ -149,11 +155,7 @@ class LiteFieldTest(unittest.TestCase):
         self.assertNotEqual(read_results(record)["surface_angle_deg"], seed1["surface_angle_deg"])
 
     def test_another_fill_keeps_the_drums_glued_beads(self):
-        work, records = os.path.join(self.out, "fill3"), os.path.join(self.out, "fill3_records")
-        done = lite_field(work, records, "--fill_seed=3")
-        self.assertEqual(done.returncode, 0, done.stdout + done.stderr)
-        name = STEM + "_fill3"
-        run_file = os.path.join(work, name, name + ".h5")
+        name, run_file, records = self.variant("--fill_seed=3", "_fill3")
         self.assertTrue(os.path.exists(os.path.join(records, name + ".h5")))
 
         def beads(path):
