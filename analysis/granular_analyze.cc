@@ -29,6 +29,7 @@
 #include <iostream>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "Eigen/Core"
@@ -373,24 +374,28 @@ absl::StatusOr<std::optional<VoronoiContainer>> VoronoiContainerFor(const RunRea
 // Without --box_center/--box_size σ's region is the particle space coarse_grain uses, so that
 // a run's σ is not diluted by the empty margin between a flat wall and the domain box beyond it
 // (the contacts there are missing, not zero-force). A domain box with no wall on a face is
-// taken frame by frame, as it may move.
+// taken frame by frame, as it may move. The first frame, read to find the space, is analysed as
+// read rather than read a second time.
 absl::Status RunStress(const RunReader& reader) {
   ASSIGN_OR_RETURN(const std::vector<int> frames, SelectedFrames(reader));
+  std::optional<Snapshot> first;
   std::optional<Region> particle_space;
   if (absl::GetFlag(FLAGS_box_center).empty() && absl::GetFlag(FLAGS_box_size).empty()) {
-    ASSIGN_OR_RETURN(const Snapshot first, reader.ReadFrame(frames.front()));
+    ASSIGN_OR_RETURN(first, reader.ReadFrame(frames.front()));
     ASSIGN_OR_RETURN(const std::optional<VoronoiContainer> container,
-                     VoronoiContainerFor(reader, first));
-    if (container) {
-      particle_space.emplace();
-      particle_space->center_F = 0.5 * (container->min + container->max);
-      particle_space->size_F = container->max - container->min;
-    }
+                     VoronoiContainerFor(reader, *first));
+    if (container) particle_space = WorldBoxRegion(container->min, container->max);
   }
   Table table({"frame", "time_s", "contacts", "P_Pa", "tau_Pa", "mu", "sxx_Pa", "syy_Pa", "szz_Pa",
                "sxy_Pa", "sxz_Pa", "syz_Pa", "volume_m3"});
   for (const int i : frames) {
-    ASSIGN_OR_RETURN(const Snapshot snapshot, reader.ReadFrame(i));
+    Snapshot snapshot;
+    if (first) {
+      snapshot = std::move(*first);
+      first.reset();
+    } else {
+      ASSIGN_OR_RETURN(snapshot, reader.ReadFrame(i));
+    }
     Region region;
     if (particle_space) {
       region = *particle_space;

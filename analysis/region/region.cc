@@ -85,10 +85,15 @@ absl::Status ValidateRegion(const Region& region, int dimension) {
   return absl::OkStatus();
 }
 
-absl::StatusOr<Region> DomainRegion(const Snapshot& snapshot) {
+Region WorldBoxRegion(const Eigen::Vector3d& min_W, const Eigen::Vector3d& max_W) {
   Region region;
-  region.center_F = 0.5 * (snapshot.domain_min + snapshot.domain_max);
-  region.size_F = snapshot.domain_max - snapshot.domain_min;
+  region.center_F = 0.5 * (min_W + max_W);
+  region.size_F = max_W - min_W;
+  return region;
+}
+
+absl::StatusOr<Region> DomainRegion(const Snapshot& snapshot) {
+  const Region region = WorldBoxRegion(snapshot.domain_min, snapshot.domain_max);
   const absl::Status status = ValidateRegion(region, snapshot.dimension);
   if (!status.ok()) {
     return absl::FailedPreconditionError(

@@ -73,6 +73,9 @@ struct Region {
 // OK if the frame is valid, every used edge length is > 0 and `dimension` is 2 or 3.
 absl::Status ValidateRegion(const Region& region, int dimension);
 
+// The world-frame box with corners `min_W` and `max_W`.
+Region WorldBoxRegion(const Eigen::Vector3d& min_W, const Eigen::Vector3d& max_W);
+
 // The snapshot's whole domain box (world frame). Fails if the domain box is empty.
 absl::StatusOr<Region> DomainRegion(const Snapshot& snapshot);
 

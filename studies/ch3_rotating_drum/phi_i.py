@@ -20,10 +20,11 @@ runs to see its collapse, and another's to see how far it lies from it.
 """
 import os
 import sys
+import warnings
 
 import numpy as np
 
-from drum_tables import read_csv, read_results, run_stem, runs_and_flags
+from drum_tables import box_grid, read_csv, read_results, run_stem, runs_and_flags
 
 DEFAULT_LEVELS = (1e-3, 3e-3, 1e-2, 3e-2, 0.1)
 
@@ -85,17 +86,14 @@ def column_profile(boxes, columns):
     """(z, I, φ) per grid row: the means over the boxes with columns[0] <= x/d̄ <= columns[1]
     (boxes without a value skipped, as the width average skips them); None when no column lies
     in the range."""
-    inside = (boxes["x_over_d"] >= columns[0]) & (boxes["x_over_d"] <= columns[1])
+    xs, zs, inertial = box_grid(boxes, "inertial_number")
+    _, _, phi = box_grid(boxes, "volume_fraction")
+    inside = (xs >= columns[0]) & (xs <= columns[1])
     if not np.any(inside):
         return None
-    rows = np.unique(boxes["z_over_d"][inside])
-    inertial, phi = [], []
-    for z in rows:
-        in_row = inside & (boxes["z_over_d"] == z)
-        for values, out in ((boxes["inertial_number"], inertial), (boxes["volume_fraction"], phi)):
-            finite = values[in_row][np.isfinite(values[in_row])]
-            out.append(finite.mean() if finite.size else np.nan)
-    return rows, np.array(inertial), np.array(phi)
+    with warnings.catch_warnings():  # a row with no value in the range reads NaN, as it should
+        warnings.simplefilter("ignore", RuntimeWarning)
+        return zs, np.nanmean(inertial[:, inside], axis=1), np.nanmean(phi[:, inside], axis=1)
 
 
 def read_run(run, levels, columns=None):
