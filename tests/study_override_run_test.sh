@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # --set through a study binary: an overridden run equals the run of a config file edited the
-# same way (frames, time series and results, value for value), its run file keeps the
-# overridden config, and a bad override stops the run before anything is written; the run
-# file's metadata numbers are kept to 17 digits.
+# same way (frames, time series and results, value for value), the same list split over several
+# --set flags gives the same run file, its run file keeps the overridden config, and a bad
+# override stops the run before anything is written, also when a later --set follows it; the
+# run file's metadata numbers are kept to 17 digits.
 set -euo pipefail
 binary="$1"; config="$2"
 out="${TEST_TMPDIR:-$(mktemp -d)}"
@@ -17,6 +18,11 @@ if [ "$(diff "$config" "$out/edited.pbtxt" | grep -c '^>')" != 3 ]; then
   echo "the fixture changed: the sed edits no longer match three lines" >&2; exit 1
 fi
 "$binary" --config="$out/edited.pbtxt" --output_dir="$out/edited" --threads=1 --quiet >/dev/null
+# absl alone would keep only the last --set of several (seed 1 and friction 0.4 would run).
+"$binary" --config="$config" --set=seed=2 --set "contact.default_pair.sliding_friction=0.3" \
+  -set="stages[collapse].duration_s=0.01" --output_dir="$out/split" --threads=1 --quiet >/dev/null
+cmp "$out/set/tiny_collapse.h5" "$out/split/tiny_collapse.h5" || {
+  echo "the overrides split over three --set flags did not give the one-list run" >&2; exit 1; }
 "$binary" --config="$config" --output_dir="$out/plain" --threads=1 --quiet >/dev/null
 
 /usr/bin/python3 - "$out" <<'PY'
@@ -99,6 +105,15 @@ if "$binary" --config="$config" --set="contact.default_pair.restitution=1.5" \
   echo "restitution 1.5 passed validation" >&2; exit 1
 fi
 grep -q "restitution" "$out/range.err" || { cat "$out/range.err" >&2; exit 1; }
+if "$binary" --config="$config" --set="contact.default_pair.restitution=1.5" --set="seed=3" \
+     --validate_only 2> "$out/range2.err"; then
+  echo "restitution 1.5 followed by another --set passed validation" >&2; exit 1
+fi
+grep -q "restitution" "$out/range2.err" || { cat "$out/range2.err" >&2; exit 1; }
+if "$binary" --config="$config" --set="seed=3,,seed=4" --validate_only 2> "$out/empty.err"; then
+  echo "an empty assignment passed" >&2; exit 1
+fi
+grep -q "empty assignment before position 7" "$out/empty.err" || { cat "$out/empty.err" >&2; exit 1; }
 if "$binary" --config="$config" --set="seed=3" --write_golden="$out/g.pbtxt" --quiet \
      --output_dir="$out/golden" 2> "$out/golden.err"; then
   echo "--write_golden with --set ran" >&2; exit 1

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <utility>
 
 #include "absl/strings/escaping.h"
 #include "absl/strings/match.h"
@@ -260,6 +261,63 @@ absl::Status ApplyOverride(const std::string& assignment, Message& message) {
   RETURN_IF_ERROR(Apply(assignment, *copy));
   message.CopyFrom(*copy);
   return absl::OkStatus();
+}
+
+absl::StatusOr<std::vector<std::string>> SplitOverrideList(absl::string_view list) {
+  std::vector<std::string> assignments;
+  if (list.empty()) return assignments;
+  std::string current;
+  auto close_assignment = [&](size_t position) -> absl::Status {
+    if (current.empty()) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "--set='", list, "': empty assignment before position ", position,
+          "; allowed: path=value items separated by single commas (\\, for a comma in a value)"));
+    }
+    assignments.push_back(std::move(current));
+    current.clear();
+    return absl::OkStatus();
+  };
+  for (size_t i = 0; i < list.size(); ++i) {
+    const char c = list[i];
+    if (c == '\\') {
+      if (i + 1 == list.size()) {
+        return absl::InvalidArgumentError(absl::StrCat(
+            "--set='", list, "': a lone backslash ends it; allowed escapes: \\, and \\\\"));
+      }
+      const char next = list[i + 1];
+      if (next == ',' || next == '\\') {
+        current.push_back(next);
+        ++i;
+        continue;
+      }
+      // Any other backslash is the value's own (a text-format escape such as \n in a string).
+      current.push_back(c);
+    } else if (c == ',') {
+      RETURN_IF_ERROR(close_assignment(i));
+    } else {
+      current.push_back(c);
+    }
+  }
+  RETURN_IF_ERROR(close_assignment(list.size()));
+  return assignments;
+}
+
+std::string JoinOverrideList(const std::vector<std::string>& assignments) {
+  std::string list;
+  for (const std::string& assignment : assignments) {
+    if (!list.empty()) list.push_back(',');
+    for (size_t i = 0; i < assignment.size(); ++i) {
+      const char c = assignment[i];
+      // A backslash is doubled only where Split would read it as an escape: before a comma or
+      // a backslash, or at the end; elsewhere it stays single, as the user typed it.
+      const bool escape_backslash =
+          c == '\\' && (i + 1 == assignment.size() || assignment[i + 1] == ',' ||
+                         assignment[i + 1] == '\\');
+      if (c == ',' || escape_backslash) list.push_back('\\');
+      list.push_back(c);
+    }
+  }
+  return list;
 }
 
 absl::Status ApplyOverrides(const std::vector<std::string>& assignments, Message& message) {

@@ -14,6 +14,8 @@
 #include <vector>
 
 #include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 #include "google/protobuf/message.h"
 
 namespace granular {
@@ -26,6 +28,15 @@ absl::Status ApplyOverride(const std::string& assignment, google::protobuf::Mess
 // leaves the earlier ones applied: callers discard the message on error.
 absl::Status ApplyOverrides(const std::vector<std::string>& assignments,
                             google::protobuf::Message& message);
+
+// A `--set` list: assignments separated by commas. `\,` is a comma inside a value and `\\` a
+// backslash, so that a string value may hold a comma. An empty list gives no assignments; an
+// empty assignment ("a=1,,b=2", a trailing comma) or a lone trailing backslash is refused with
+// its position, since it is a typing slip rather than an intent.
+absl::StatusOr<std::vector<std::string>> SplitOverrideList(absl::string_view list);
+
+// The inverse of SplitOverrideList: SplitOverrideList(JoinOverrideList(a)) == a.
+std::string JoinOverrideList(const std::vector<std::string>& assignments);
 
 }  // namespace granular
 

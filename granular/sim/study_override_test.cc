@@ -3,6 +3,8 @@
 #include "granular/sim/study_override.h"
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "google/protobuf/util/message_differencer.h"
 #include "granular/sim/study_config.h"
@@ -129,6 +131,46 @@ TEST(StudyOverrideTest, BadValuesAreRefusedWithTheFieldType) {
   ExpectRefused("integrator.scheme=LEAPFROG", {"'LEAPFROG'", "enum of Scheme"});
   ExpectRefused("seed=-1", {"'-1' is not a valid uint64"});
   ExpectRefused("analysis_parameters[drum_radius_m]=wide", {"'wide' is not a valid double"});
+}
+
+// A --set list splits at its commas; an escaped comma stays in its value, so a string field may
+// be given one, and the list written back from the parts reads the same parts again.
+TEST(StudyOverrideTest, ListSplitsAtUnescapedCommas) {
+  using List = std::vector<std::string>;
+  auto split = [](absl::string_view list) {
+    const auto parts = SplitOverrideList(list);
+    EXPECT_TRUE(parts.ok()) << parts.status();
+    return parts.ok() ? *parts : List{};
+  };
+  EXPECT_EQ(split(""), List{});
+  EXPECT_EQ(split("seed=2"), List{"seed=2"});
+  EXPECT_EQ(split("seed=2,walls[mantle].material=a"), (List{"seed=2", "walls[mantle].material=a"}));
+  EXPECT_EQ(split(R"(output.path=a\,b.h5,seed=2)"), (List{"output.path=a,b.h5", "seed=2"}));
+  EXPECT_EQ(split(R"(output.path=a\\,seed=2)"), (List{R"(output.path=a\)", "seed=2"}));
+  EXPECT_EQ(split(R"(output.path=a\nb)"), List{R"(output.path=a\nb)"});
+  for (const List& parts : {List{"seed=2"}, List{"output.path=a,b", R"(x=\)", R"(y=\,\\z)"},
+                            List{R"(name=a\nb)", "seed=3"}}) {
+    EXPECT_EQ(split(JoinOverrideList(parts)), parts) << JoinOverrideList(parts);
+  }
+  EXPECT_EQ(JoinOverrideList({"seed=2", "stages[2].duration_s=16"}),
+            "seed=2,stages[2].duration_s=16");
+  // The value reaches the field with its comma.
+  proto::Study study = Fixture();
+  ASSERT_TRUE(ApplyOverrides(split(R"(output.path=runs/a\,b.h5)"), study).ok());
+  EXPECT_EQ(study.output().path(), "runs/a,b.h5");
+}
+
+TEST(StudyOverrideTest, ListSlipsAreRefusedWithTheirPosition) {
+  for (const auto& [list, named] : std::vector<std::pair<std::string, std::string>>{
+           {"seed=2,,stages[0].duration_s=1", "empty assignment before position 7"},
+           {"seed=2,", "empty assignment before position 7"},
+           {",seed=2", "empty assignment before position 0"},
+           {R"(seed=2\)", "lone backslash"}}) {
+    const auto parts = SplitOverrideList(list);
+    ASSERT_FALSE(parts.ok()) << "accepted " << list;
+    EXPECT_NE(parts.status().message().find(named), std::string::npos) << parts.status();
+    EXPECT_NE(parts.status().message().find(list), std::string::npos) << parts.status();
+  }
 }
 
 }  // namespace

@@ -139,8 +139,8 @@ def main():
     parser.add_argument("--parameter", required=True,
                         help="%s, or a --set field path" % ", ".join(sorted(PARAMETERS)))
     parser.add_argument("--values", required=True, help="comma-separated values")
-    parser.add_argument("--set", default="", dest="fixed",
-                        help="path=value,... held fixed at every point")
+    parser.add_argument("--set", action="append", default=[], dest="fixed",
+                        help="path=value,... held fixed at every point (may be repeated)")
     parser.add_argument("--seeds", default="1", help="comma-separated seeds (default 1)")
     parser.add_argument("--config",
                         default="studies/appC_calibration/configs/column_collapse_paper.pbtxt")
@@ -151,7 +151,7 @@ def main():
 
     symbol, figure, (low, high), axis_label = PARAMETERS.get(
         args.parameter, (args.parameter, None, (-math.inf, math.inf), args.parameter))
-    fixed = [item for item in args.fixed.split(",") if item]
+    fixed = [item for given in args.fixed for item in given.split(",") if item]
     try:
         values = [float(v) for v in args.values.split(",")]
         seeds = [int(s) for s in args.seeds.split(",")]

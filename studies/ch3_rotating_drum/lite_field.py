@@ -86,11 +86,13 @@ def parse_flags(argv):
     parser.add_argument("--fill_seed", type=int, default=None,
                         help="another fill of the same drum (>= 2): the free beads redrawn, the "
                              "glued layers kept; named <stem>_fill<N>")
-    parser.add_argument("--set", default="", help="the run's --set overrides")
+    parser.add_argument("--set", action="append", default=[],
+                        help="the run's --set overrides (may be repeated: they join in order)")
     parser.add_argument("--rotating_drum", required=True)
     parser.add_argument("--drum_reanalyse", required=True)
     parser.add_argument("--drum_calibration", required=True)
     flags = parser.parse_args(argv)
+    flags.set = ",".join(given for given in flags.set if given)
     for name, value, low, high in (("--threads", flags.threads, 1, 64),
                                    ("--jobs", flags.jobs, 1, 16),
                                    ("--checkpoint_interval_steps",

@@ -85,11 +85,29 @@ cc_test(
 )
 
 cc_library(
+    name = "repeated_flag",
+    srcs = ["repeated_flag.cc"],
+    hdrs = ["repeated_flag.h"],
+    deps = ["@system_libs//:absl"],
+)
+
+cc_test(
+    name = "repeated_flag_test",
+    size = "small",
+    srcs = ["repeated_flag_test.cc"],
+    deps = [
+        ":repeated_flag",
+        "@system_libs//:gtest_main",
+    ],
+)
+
+cc_library(
     name = "study_main",
     srcs = ["study_main.cc"],
     hdrs = ["study_main.h"],
     deps = [
         ":golden",
+        ":repeated_flag",
         ":run_file",
         "//granular/common:status_macros",
         "//granular/io:atomic_file",

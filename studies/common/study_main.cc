@@ -13,7 +13,6 @@
 #include "absl/flags/usage.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
-#include "absl/strings/str_join.h"
 #include "google/protobuf/text_format.h"
 #include "granular/common/status_macros.h"
 #include "granular/io/atomic_file.h"
@@ -23,6 +22,7 @@
 #include "granular/sim/study_config.h"
 #include "granular/sim/study_override.h"
 #include "studies/common/golden.h"
+#include "studies/common/repeated_flag.h"
 #include "studies/common/run_file.h"
 
 ABSL_FLAG(std::string, config, "", "Study config (text proto). Default: the study's ci config.");
@@ -45,12 +45,12 @@ ABSL_FLAG(std::string, golden, "", "Golden file to compare the observables with;
 ABSL_FLAG(std::string, write_golden, "",
           "Write a golden file from this run's observables (tolerances from --tolerances).");
 ABSL_FLAG(std::string, tolerances, "", "Tolerance spec (text ToleranceSpec) for --write_golden.");
-ABSL_FLAG(std::vector<std::string>, set, {},
+ABSL_FLAG(std::string, set, "",
           "Overrides of config fields, path=value separated by commas, applied in order before "
           "validation, e.g. --set=seed=2,contact.default_pair.sliding_friction=0.3,"
           "walls[mantle].rotation.angular_speed_deg_per_s=9,analysis_parameters[key]=1 "
-          "(granular/sim/study_override.h; a value cannot hold a comma). The run file keeps the "
-          "overridden config.");
+          "(granular/sim/study_override.h). May be given several times: the lists join in "
+          "order. \\, is a comma inside a value. The run file keeps the overridden config.");
 ABSL_FLAG(bool, quiet, false, "No progress or summary on stderr.");
 ABSL_FLAG(bool, validate_only, false, "Validate the config and exit.");
 ABSL_FLAG(std::string, reanalyse, "",
@@ -95,10 +95,11 @@ absl::Status CheckGoldenFlag(const std::map<std::string, double>& observables) {
 
 // --reanalyse: the study's analysis on a finished run file, nothing simulated and the run
 // file untouched. The analysis settings are the run's own unless --config names others.
-absl::Status Reanalyse(const StudyDefinition& definition) {
+absl::Status Reanalyse(const StudyDefinition& definition,
+                       const std::vector<std::string>& overrides) {
   const std::string run_path = absl::GetFlag(FLAGS_reanalyse);
   for (const auto& [flag, given] : std::vector<std::pair<std::string, bool>>{
-           {"--set", !absl::GetFlag(FLAGS_set).empty()},
+           {"--set", !overrides.empty()},
            {"--checkpoint", !absl::GetFlag(FLAGS_checkpoint).empty()},
            {"--restart", absl::GetFlag(FLAGS_restart)},
            {"--write_golden", !absl::GetFlag(FLAGS_write_golden).empty()}}) {
@@ -142,17 +143,30 @@ absl::Status Reanalyse(const StudyDefinition& definition) {
   return CheckGoldenFlag(results.scalars);
 }
 
-absl::Status Run(const StudyDefinition& definition) {
-  if (!absl::GetFlag(FLAGS_reanalyse).empty()) return Reanalyse(definition);
+// Every --set on the command line, joined in order. absl keeps only the last one, which is
+// still the one to read when --set came from elsewhere (a --flagfile).
+absl::StatusOr<std::vector<std::string>> OverridesGiven(int argc, char** argv) {
+  std::vector<std::string> lists = AllFlagValues(argc, argv, "set");
+  if (lists.empty() && !absl::GetFlag(FLAGS_set).empty()) lists = {absl::GetFlag(FLAGS_set)};
+  std::vector<std::string> overrides;
+  for (const std::string& list : lists) {
+    ASSIGN_OR_RETURN(const std::vector<std::string> assignments, SplitOverrideList(list));
+    overrides.insert(overrides.end(), assignments.begin(), assignments.end());
+  }
+  return overrides;
+}
+
+absl::Status Run(const StudyDefinition& definition, int argc, char** argv) {
+  ASSIGN_OR_RETURN(const std::vector<std::string> overrides, OverridesGiven(argc, argv));
+  if (!absl::GetFlag(FLAGS_reanalyse).empty()) return Reanalyse(definition, overrides);
   const std::string config_path =
       absl::GetFlag(FLAGS_config).empty() ? definition.default_config : absl::GetFlag(FLAGS_config);
-  const std::vector<std::string> overrides = absl::GetFlag(FLAGS_set);
   // Read once: the run file stores this text, so it must be the text that was parsed.
   ASSIGN_OR_RETURN(const std::string file_text, ReadStudyText(config_path));
   ASSIGN_OR_RETURN(proto::Study study, ParseStudy(file_text, config_path));
   RETURN_IF_ERROR(ApplyOverrides(overrides, study));
   const std::string override_note =
-      overrides.empty() ? "" : absl::StrCat(" with --set=", absl::StrJoin(overrides, ","));
+      overrides.empty() ? "" : absl::StrCat(" with --set=", JoinOverrideList(overrides));
   RETURN_IF_ERROR(ValidateStudy(study));
   if (!overrides.empty() && !absl::GetFlag(FLAGS_write_golden).empty()) {
     // A golden names the config file it came from; an overridden run has no such file.
@@ -230,7 +244,7 @@ int StudyMain(int argc, char** argv, const StudyDefinition& definition) {
       " -- [--config=<file.pbtxt>] [--set=path=value,...] [--output_dir=<dir>] [--threads=N] "
       "[--golden=<file>] [--reanalyse=<run.h5>]"));
   absl::ParseCommandLine(argc, argv);
-  const absl::Status status = Run(definition);
+  const absl::Status status = Run(definition, argc, argv);
   if (!status.ok()) {
     std::fprintf(stderr, "error: %s\n", std::string(status.message()).c_str());
     return 1;
