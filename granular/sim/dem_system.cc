@@ -395,15 +395,6 @@ void DemSystem::Rebuild(const HistoryMap* saved_histories, const RecordMap* save
   }
   const int32_t n = particles_.size();
   const int32_t block_size = force_block_size();
-  // Work estimate of each force block (rows plus listed pairs), for handing contiguous block
-  // ranges of equal estimated work to the threads.
-  const int32_t block_count = (n + block_size - 1) / block_size;
-  block_work_prefix_.assign(block_count + 1, 0);
-  for (int32_t block = 0; block < block_count; ++block) {
-    const int32_t end = std::min(n, (block + 1) * block_size);
-    block_work_prefix_[block + 1] = block_work_prefix_[block] + (end - block * block_size) +
-                                    (list_.row_begin(end) - list_.row_begin(block * block_size));
-  }
   crossing_offsets_.assign(n + 1, 0);
   crossing_pairs_.clear();
   for (int32_t j = 0; j < n; ++j) {
@@ -453,6 +444,15 @@ void DemSystem::Rebuild(const HistoryMap* saved_histories, const RecordMap* save
         if (id_i > id_j) SwapLevelSetRecords(&level_set_pair_records_[p]);
         pair_touching_[p] = 1;
       }
+    }
+  }
+  // The carried contacts stand in for the first force pass's count.
+  const int32_t block_count = (n + block_size - 1) / block_size;
+  block_touching_.assign(block_count, 0);
+  for (int32_t block = 0; block < block_count; ++block) {
+    const int32_t end = std::min(n, (block + 1) * block_size);
+    for (int64_t pair = list_.row_begin(block * block_size); pair < list_.row_begin(end); ++pair) {
+      block_touching_[block] += pair_touching_[pair];
     }
   }
   IndexMembraneMembers();
@@ -526,6 +526,27 @@ void DemSystem::ComputeForces(double closing_half_kick) {
   if (!membranes_.empty()) AddMembraneLoads(closing_half_kick);
 }
 
+void DemSystem::EstimateBlockWork() {
+  // A touching pair costs the contact law and its scatter on top of the touching test that
+  // every listed pair costs: about four times the test (perf of a walled lite drum, session 38:
+  // batch kernel and scatter 33 % of the samples, the test 13 %, at about two listed pairs per
+  // contact). With listed pairs alone the dense bed's blocks were underestimated, and in a drum
+  // one thread of two waited for the other through 28 % of its time.
+  constexpr int64_t kTouchingPairWork = 4;
+  const int32_t n = particles_.size();
+  const int32_t block_size = force_block_size();
+  const int32_t block_count = (n + block_size - 1) / block_size;
+  block_touching_.resize(block_count, 0);  // sized at each build; kept in step with n here too
+  block_work_prefix_.assign(block_count + 1, 0);
+  for (int32_t block = 0; block < block_count; ++block) {
+    const int32_t begin = block * block_size;
+    const int32_t end = std::min(n, begin + block_size);
+    block_work_prefix_[block + 1] = block_work_prefix_[block] + (end - begin) +
+                                    (list_.row_begin(end) - list_.row_begin(begin)) +
+                                    kTouchingPairWork * block_touching_[block];
+  }
+}
+
 template <bool kLevelSet>
 void DemSystem::ComputeForcesImpl(double closing_half_kick) {
   const double dt = settings_.time_step;
@@ -540,6 +561,7 @@ void DemSystem::ComputeForcesImpl(double closing_half_kick) {
   // size is a constant, so which pairs are "crossing" never depends on the thread count.
   double worst_ratio = 0.0;
   int64_t worst_pair = -1;
+  EstimateBlockWork();
 #pragma omp parallel
   {
     double thread_worst_ratio = 0.0;
@@ -566,10 +588,11 @@ void DemSystem::ComputeForcesImpl(double closing_half_kick) {
         p.torque[i].setZero();
       }
       if (!kLevelSet && batch_pairs_) {
-        SpherePairRowsBatched(block_begin, block_end, dt, &thread_worst_ratio,
-                              &thread_worst_pair);
+        block_touching_[block] = SpherePairRowsBatched(block_begin, block_end, dt,
+                                                       &thread_worst_ratio, &thread_worst_pair);
         continue;
       }
+      int64_t touching = 0;
       for (int32_t i = block_begin; i < block_end; ++i) {
         for (int64_t pair = list_.row_begin(i); pair < list_.row_begin(i + 1); ++pair) {
           const int32_t j = list_.second(pair);
@@ -587,6 +610,7 @@ void DemSystem::ComputeForcesImpl(double closing_half_kick) {
             continue;
           }
           // (shape_i & shape_j) >= 0 iff either is an LS body (kSphere is -1, all bits set).
+          ++touching;
           if (kLevelSet && (p.shape[i] & p.shape[j]) >= 0) {
             const double ratio = LevelSetPair(i, j, pair, block_end, dt);
             if (ratio > thread_worst_ratio) {
@@ -639,6 +663,7 @@ void DemSystem::ComputeForcesImpl(double closing_half_kick) {
           }
         }
       }
+      block_touching_[block] = touching;
     }
 #pragma omp critical
     {

@@ -251,8 +251,11 @@ class DemSystem {
   // Sphere pairs of the rows of force block [block_begin, block_end), through the batch kernel
   // (sphere_pair_batch.cc); scatters exactly as the scalar row loop does and raises
   // *worst_ratio / *worst_pair like it.
-  void SpherePairRowsBatched(int32_t block_begin, int32_t block_end, double dt,
-                             double* worst_ratio, int64_t* worst_pair);
+  // Returns the number of touching pairs found in the block.
+  int64_t SpherePairRowsBatched(int32_t block_begin, int32_t block_end, double dt,
+                                double* worst_ratio, int64_t* worst_pair);
+  // block_work_prefix_ from the blocks' rows, listed pairs and touching pairs (block_touching_).
+  void EstimateBlockWork();
   // Chooses the sphere-pair kernel from the settings and the pair table (constructor).
   void ChoosePairKernel();
   // Wall `w` against LS body i (`body` = BodyView(i), built once for all walls): adds to `force`
@@ -313,8 +316,11 @@ class DemSystem {
   std::vector<uint8_t> wall_out_of_reach_;
   // Each wall's motion at the current step, evaluated once for all its glued particles.
   std::vector<RigidMotionAt> wall_motions_;
-  // Prefix sums of the force blocks' work estimates (rows + listed pairs), set at each build.
+  // Prefix sums of the force blocks' work estimates, for handing contiguous block ranges of
+  // equal estimated work to the threads (EstimateBlockWork, before each force pass), and each
+  // block's touching pairs: counted at each build, then as the last force pass found them.
   std::vector<int64_t> block_work_prefix_;
+  std::vector<int64_t> block_touching_;
 
   double time_ = 0.0;
   int64_t step_ = 0;

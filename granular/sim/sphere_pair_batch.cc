@@ -62,8 +62,9 @@ const char* DemSystem::pair_kernel_name() const {
   return batch_pairs_ ? HookeBatchIsaName(batch_isa_) : "scalar";
 }
 
-void DemSystem::SpherePairRowsBatched(int32_t block_begin, int32_t block_end, double dt,
-                                      double* worst_ratio, int64_t* worst_pair) {
+int64_t DemSystem::SpherePairRowsBatched(int32_t block_begin, int32_t block_end, double dt,
+                                         double* worst_ratio, int64_t* worst_pair) {
+  int64_t touching = 0;
   thread_local PairBatchScratch scratch;
   Particles& p = particles_;
   const int materials = pairs_.material_count();
@@ -106,6 +107,7 @@ void DemSystem::SpherePairRowsBatched(int32_t block_begin, int32_t block_end, do
     found.distance_sq = scratch.distance_sq.data();
     const int32_t count = FindTouchingPairs(view, list_.row_begin(chunk_begin),
                                             list_.row_begin(chunk_end), found, 0);
+    touching += count;
     if (count == 0) continue;
     // Padding lanes repeat the last contact: valid indices, results never read.
     for (int32_t k = count; k < count + kHookeBatchPadding; ++k) {
@@ -183,6 +185,7 @@ void DemSystem::SpherePairRowsBatched(int32_t block_begin, int32_t block_end, do
     *worst_ratio = thread_worst;
     *worst_pair = thread_worst_pair;
   }
+  return touching;
 }
 
 }  // namespace granular
