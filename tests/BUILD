@@ -107,3 +107,19 @@ cc_test(
         "@system_libs//:gtest_main",
     ],
 )
+
+cc_test(
+    name = "stage_motion_test",
+    size = "medium",
+    srcs = ["stage_motion_test.cc"],
+    data = ["//studies/sim2real:configs/drum_fast.pbtxt"],
+    deps = [
+        ":restart_testing",
+        "//granular/sim:study_config",
+        "//granular/sim:study_runner",
+        "//tests/dem:dem_test_util",
+        "@system_libs//:absl",
+        "@system_libs//:eigen",
+        "@system_libs//:gtest_main",
+    ],
+)

@@ -21,7 +21,9 @@ struct PrescribedRotationMotion {
   double AngleAt(double time) const {
     return time > start_time ? angular_speed * (time - start_time) : 0.0;
   }
-  double SpeedAt(double time) const { return time >= start_time ? angular_speed : 0.0; }
+  // At rest up to and at start_time, as the angle: a motion started at the instant a stage
+  // starts (start_stage) is then the run with that absolute start_time, bit for bit.
+  double SpeedAt(double time) const { return time > start_time ? angular_speed : 0.0; }
   Eigen::Matrix3d RotationAt(double time) const {
     return Eigen::AngleAxisd(AngleAt(time), axis).toRotationMatrix();
   }
@@ -39,7 +41,7 @@ struct PrescribedTranslationMotion {
                              : Eigen::Vector3d::Zero();
   }
   Eigen::Vector3d VelocityAt(double time) const {
-    return time >= start_time ? velocity : Eigen::Vector3d::Zero();
+    return time > start_time ? velocity : Eigen::Vector3d::Zero();  // as SpeedAt
   }
 };
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <unordered_map>
 
@@ -532,13 +533,18 @@ absl::StatusOr<BuiltSystem> BuildSystem(const proto::Study& study, const std::st
       motion.center = ToEigen(spec.rotation().center_m());
       motion.axis = ToEigen(spec.rotation().axis()).normalized();
       motion.angular_speed = spec.rotation().angular_speed_deg_per_s() * kDegreesToRadians;
-      motion.start_time = spec.rotation().start_time_s();
+      // A motion that waits for a stage does not start until the runner starts it.
+      motion.start_time = spec.rotation().start_stage().empty()
+                              ? spec.rotation().start_time_s()
+                              : std::numeric_limits<double>::infinity();
       entry.geometry.set_rotation(motion);
     }
     if (spec.has_translation()) {
       PrescribedTranslationMotion motion;
       motion.velocity = ToEigen(spec.translation().velocity_m_per_s());
-      motion.start_time = spec.translation().start_time_s();
+      motion.start_time = spec.translation().start_stage().empty()
+                              ? spec.translation().start_time_s()
+                              : std::numeric_limits<double>::infinity();
       entry.geometry.set_translation(motion);
     }
     walls.push_back(entry);

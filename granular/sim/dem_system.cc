@@ -299,6 +299,20 @@ void DemSystem::RemoveWall(int w) {
   glued_on_removed_wall_ = AnyGluedOnRemovedWall();
 }
 
+void DemSystem::StartWallRotation(int w, double time) {
+  PrescribedRotationMotion motion = walls_[w].geometry.rotation();
+  GRANULAR_CHECK(walls_[w].geometry.has_rotation() && std::isinf(motion.start_time));
+  motion.start_time = time;
+  walls_[w].geometry.set_rotation(motion);
+}
+
+void DemSystem::StartWallTranslation(int w, double time) {
+  PrescribedTranslationMotion motion = walls_[w].geometry.translation();
+  GRANULAR_CHECK(walls_[w].geometry.has_translation() && std::isinf(motion.start_time));
+  motion.start_time = time;
+  walls_[w].geometry.set_translation(motion);
+}
+
 void DemSystem::Rebuild(const HistoryMap* saved_histories, const RecordMap* saved_records,
                         bool remove_leavers) {
   // Between two builds nothing reorders the particles, so a rebuild can carry each touching

@@ -166,6 +166,12 @@ class DemSystem {
   // beads glued on it go with it: the next step's neighbour rebuild drops them.
   void RemoveWall(int w);
 
+  // Starts wall w's prescribed rotation / translation at `time`. A motion that starts with a
+  // stage (PrescribedRotation.start_stage) is built waiting (start time +infinity), and the
+  // study runner starts it when the stage starts; the wall has not moved until then.
+  void StartWallRotation(int w, double time);
+  void StartWallTranslation(int w, double time);
+
   double time() const { return time_; }
   int64_t step_count() const { return step_; }
   const Particles& particles() const { return particles_; }

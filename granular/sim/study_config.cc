@@ -8,8 +8,10 @@
 #include <sstream>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
 #include "google/protobuf/io/tokenizer.h"
 #include "google/protobuf/text_format.h"
 #include "granular/common/status_macros.h"
@@ -106,6 +108,28 @@ absl::Status ValidateSizes(const proto::SizeDistribution& sizes, const std::stri
                         path + ".max_diameter_m", ">= mean_diameter_m", sizes.max_diameter_m(),
                         "m"));
   return absl::OkStatus();
+}
+
+// A motion that starts with a stage: the stage exists, and no start time competes with it.
+absl::Status ValidateMotionStartStage(const proto::Study& study, const std::string& stage_name,
+                                      double start_time_s, const std::string& path) {
+  if (stage_name.empty()) return absl::OkStatus();
+  std::vector<std::string> names;
+  for (const proto::Stage& stage : study.stages()) {
+    if (stage.name() == stage_name) {
+      if (start_time_s != 0.0) {
+        return absl::InvalidArgumentError(absl::StrCat(
+            path, ".start_time_s = ", start_time_s, " s with ", path, ".start_stage = '",
+            stage_name, "': give one (start_time_s must stay 0 when start_stage is set)"));
+      }
+      return absl::OkStatus();
+    }
+    names.push_back(absl::StrCat("'", stage.name(), "'"));
+  }
+  return absl::InvalidArgumentError(absl::StrCat(path, ".start_stage = '", stage_name,
+                                                 "' names no stage; allowed: ",
+                                                 names.empty() ? "none (no stages)" :
+                                                 absl::StrJoin(names, ", ")));
 }
 
 }  // namespace
@@ -508,11 +532,20 @@ absl::Status ValidateStudy(const proto::Study& study) {
     if (wall.has_rotation()) {
       RETURN_IF_ERROR(Range(Norm(wall.rotation().axis()) > 0.0, path + ".rotation.axis",
                             "a non-zero vector, |a| > 0", Norm(wall.rotation().axis())));
+      RETURN_IF_ERROR(Range(wall.rotation().start_time_s() >= 0.0,
+                            path + ".rotation.start_time_s", ">= 0",
+                            wall.rotation().start_time_s(), "s"));
+      RETURN_IF_ERROR(ValidateMotionStartStage(study, wall.rotation().start_stage(),
+                                               wall.rotation().start_time_s(),
+                                               path + ".rotation"));
     }
     if (wall.has_translation()) {
       RETURN_IF_ERROR(Range(wall.translation().start_time_s() >= 0.0,
                             path + ".translation.start_time_s", ">= 0",
                             wall.translation().start_time_s(), "s"));
+      RETURN_IF_ERROR(ValidateMotionStartStage(study, wall.translation().start_stage(),
+                                               wall.translation().start_time_s(),
+                                               path + ".translation"));
     }
     RETURN_IF_ERROR(Range(wall.remove_at_time_s() >= 0.0, path + ".remove_at_time_s",
                           ">= 0 (0 = never)", wall.remove_at_time_s(), "s"));

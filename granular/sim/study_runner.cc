@@ -166,12 +166,29 @@ absl::StatusOr<RunRecord> RunStudy(const proto::Study& study, const RunOptions& 
   RunnerState runner;
   const std::string config_text = ConfigText(study);
 
+  // Wall motions that start with stage `stage`, started at `time` (the stage's start).
+  auto start_stage_motions = [&](int32_t stage, double time) {
+    const std::string& stage_name = study.stages(stage).name();
+    if (stage_name.empty()) return;  // an unset start_stage is empty too and names no stage
+    for (const proto::Wall& spec : study.walls()) {
+      for (int w = 0; w < static_cast<int>(system.walls().size()); ++w) {
+        if (system.walls()[w].name != spec.name()) continue;
+        if (spec.has_rotation() && spec.rotation().start_stage() == stage_name) {
+          system.StartWallRotation(w, time);
+        }
+        if (spec.has_translation() && spec.translation().start_stage() == stage_name) {
+          system.StartWallTranslation(w, time);
+        }
+      }
+    }
+  };
   auto start_stage = [&](int32_t stage) {
     for (const std::string& name : study.stages(stage).remove_walls()) {
       for (int w = 0; w < static_cast<int>(system.walls().size()); ++w) {
         if (system.walls()[w].name == name) system.RemoveWall(w);
       }
     }
+    start_stage_motions(stage, system.time());
   };
 
   if (options.restart) {
@@ -204,6 +221,12 @@ absl::StatusOr<RunRecord> RunStudy(const proto::Study& study, const RunOptions& 
     if (!ok || !in.at_end()) {
       return absl::DataLossError(
           absl::StrCat("checkpoint '", options.checkpoint_path, "' is corrupt"));
+    }
+    // The motions of the stages begun before the checkpoint start where they started then,
+    // before the restored state is placed (a glued bead's place follows its wall's motion).
+    for (size_t k = 0; k < record.stage_start_times_s.size() &&
+                       k < static_cast<size_t>(study.stages_size()); ++k) {
+      start_stage_motions(static_cast<int32_t>(k), record.stage_start_times_s[k]);
     }
     system.Restore(state);
     if (checkpoint.config_text != config_text) {
