@@ -35,6 +35,10 @@ from drum_tables import read_csv, read_results, run_stem
 
 BANDS = ("flowing", "creep")
 SATURATION_GUARD_DEG = 25.0
+# The mean angle between two random axes in 3D (density sin θ on [0, 90°]: ∫ θ sin θ dθ = 1 rad).
+# A band that reads this or more over its whole window is noise throughout: its readings need
+# not rise as the window shortens, and it brackets nothing.
+RANDOM_AXES_MEAN_DEG = float(np.degrees(1.0))
 WINDOW_GROUP_TOLERANCE = 0.1
 
 
@@ -134,6 +138,10 @@ def main(args):
         guard = ("holds" if over == 0 else
                  "not guaranteed: %d of %d boxes read above %.0f deg over the shorter window"
                  % (over, counted, SATURATION_GUARD_DEG))
+        if high >= RANDOM_AXES_MEAN_DEG:
+            print("  %-7s %.2f deg over the whole window, at or above the %.1f deg of random axes: "
+                  "noise throughout, no bracket" % (band, high, RANDOM_AXES_MEAN_DEG))
+            continue
         print("  %-7s true alpha in [%.2f, %.2f] deg (lower bound %s)" % (band, low, high, guard))
     if len(windows) > 2:
         # A convex α(σ) lies above the line beyond its two points too: a check of the model.

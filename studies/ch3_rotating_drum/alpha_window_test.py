@@ -136,6 +136,13 @@ class KeptBlocksTest(unittest.TestCase):
                         # field's z_th lies below its z_3): no window may read one either.
                         self.assertTrue(all(np.isnan(alphas)), alphas)
                         continue
+                    if layers["alpha_%s_deg" % band] >= alpha_window.RANDOM_AXES_MEAN_DEG:
+                        # Random axes already over the whole window (the narrow 11.23 °/s
+                        # field's creep band, 62.6°): no order to expect, and the guard must
+                        # have flagged the shorter window's boxes.
+                        _, _, over, counted = alpha_window.brackets(windows)[band]
+                        self.assertGreater(over, counted // 2, (over, counted))
+                        continue
                     self.assertEqual(alphas, sorted(alphas), "longest window first")
                     self.assertEqual(len(set(alphas)), len(alphas))
                     # The whole window is the upper bound, the engine's own scalar.
