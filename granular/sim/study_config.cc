@@ -110,9 +110,10 @@ absl::Status ValidateSizes(const proto::SizeDistribution& sizes, const std::stri
   return absl::OkStatus();
 }
 
-// A motion that starts with a stage: the stage exists, and no start time competes with it.
-absl::Status ValidateMotionStartStage(const proto::Study& study, const std::string& stage_name,
-                                      double start_time_s, const std::string& path) {
+// A motion's start: a time >= 0, or a stage that exists with no start time competing with it.
+absl::Status ValidateMotionStart(const proto::Study& study, double start_time_s,
+                                 const std::string& stage_name, const std::string& path) {
+  RETURN_IF_ERROR(Range(start_time_s >= 0.0, path + ".start_time_s", ">= 0", start_time_s, "s"));
   if (stage_name.empty()) return absl::OkStatus();
   std::vector<std::string> names;
   for (const proto::Stage& stage : study.stages()) {
@@ -532,20 +533,13 @@ absl::Status ValidateStudy(const proto::Study& study) {
     if (wall.has_rotation()) {
       RETURN_IF_ERROR(Range(Norm(wall.rotation().axis()) > 0.0, path + ".rotation.axis",
                             "a non-zero vector, |a| > 0", Norm(wall.rotation().axis())));
-      RETURN_IF_ERROR(Range(wall.rotation().start_time_s() >= 0.0,
-                            path + ".rotation.start_time_s", ">= 0",
-                            wall.rotation().start_time_s(), "s"));
-      RETURN_IF_ERROR(ValidateMotionStartStage(study, wall.rotation().start_stage(),
-                                               wall.rotation().start_time_s(),
-                                               path + ".rotation"));
+      RETURN_IF_ERROR(ValidateMotionStart(study, wall.rotation().start_time_s(),
+                                          wall.rotation().start_stage(), path + ".rotation"));
     }
     if (wall.has_translation()) {
-      RETURN_IF_ERROR(Range(wall.translation().start_time_s() >= 0.0,
-                            path + ".translation.start_time_s", ">= 0",
-                            wall.translation().start_time_s(), "s"));
-      RETURN_IF_ERROR(ValidateMotionStartStage(study, wall.translation().start_stage(),
-                                               wall.translation().start_time_s(),
-                                               path + ".translation"));
+      RETURN_IF_ERROR(ValidateMotionStart(study, wall.translation().start_time_s(),
+                                          wall.translation().start_stage(),
+                                          path + ".translation"));
     }
     RETURN_IF_ERROR(Range(wall.remove_at_time_s() >= 0.0, path + ".remove_at_time_s",
                           ">= 0 (0 = never)", wall.remove_at_time_s(), "s"));
