@@ -267,6 +267,7 @@ cc_library(
         ":checkpoint",
         ":frame_store",
         ":proto_vector",
+        ":recent_rate",
         ":restart_config",
         ":steady_window",
         "//granular/common:status_macros",
@@ -275,6 +276,21 @@ cc_library(
         "//proto:granular_cc_proto",
         "@system_libs//:absl",
         "@system_libs//:protobuf",
+    ],
+)
+
+cc_library(
+    name = "recent_rate",
+    hdrs = ["recent_rate.h"],
+)
+
+cc_test(
+    name = "recent_rate_test",
+    size = "small",
+    srcs = ["recent_rate_test.cc"],
+    deps = [
+        ":recent_rate",
+        "@system_libs//:gtest_main",
     ],
 )
 

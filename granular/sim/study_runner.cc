@@ -13,6 +13,7 @@
 #include "granular/common/status_macros.h"
 #include "granular/sim/checkpoint.h"
 #include "granular/sim/proto_vector.h"
+#include "granular/sim/recent_rate.h"
 #include "granular/sim/restart_config.h"
 #include "granular/sim/steady_window.h"
 
@@ -295,6 +296,10 @@ absl::StatusOr<RunRecord> RunStudy(const proto::Study& study, const RunOptions& 
       terminal ? kProgressIntervalSeconds : kLogProgressIntervalSeconds;
   const Clock::time_point started = Clock::now();
   Clock::time_point last_report = started;
+  // The progress line rates the last five minutes, not the run since its start.
+  constexpr double kRateWindowSeconds = 300.0;
+  RecentRate recent_rate(kRateWindowSeconds);
+  recent_rate.Add(0.0, system.step_count());
   const int64_t first_step = system.step_count();
   const int32_t free_count = system.free_particle_count();
   int32_t frames_stage = -1;
@@ -389,7 +394,7 @@ absl::StatusOr<RunRecord> RunStudy(const proto::Study& study, const RunOptions& 
         if (since >= progress_interval) {
           last_report = now;
           const double elapsed = std::chrono::duration<double>(now - started).count();
-          const double rate = (step - first_step) / elapsed;
+          const double rate = recent_rate.Add(elapsed, step);
           const double eta = (eta_total_steps - step) / std::max(rate, 1e-9);
           // Until the last stage that may stop early has stopped, the total is an upper bound.
           bool may_stop_early = false;
