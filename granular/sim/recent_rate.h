@@ -17,11 +17,11 @@ class RecentRate {
   explicit RecentRate(double window_s) : window_s_(window_s) {}
 
   // Adds the step count reached at `time_s` (non-decreasing) and returns the steps per second
-  // since the oldest sample that is still inside the window, or, when only one sample is that
-  // recent, since the sample just before the window. 0 until two samples exist.
+  // since the newest earlier sample at or before the window's start (time_s - window_s), so
+  // over at least the window; since the oldest sample while none is that old. 0 until two
+  // samples exist.
   double Add(double time_s, int64_t step) {
     samples_.emplace_back(time_s, step);
-    // Keep one sample at or before the window's start, so the span never shrinks below it.
     while (samples_.size() > 2 && samples_[1].first <= time_s - window_s_) samples_.pop_front();
     const auto& [first_time_s, first_step] = samples_.front();
     const double span_s = time_s - first_time_s;

@@ -296,11 +296,11 @@ absl::StatusOr<RunRecord> RunStudy(const proto::Study& study, const RunOptions& 
       terminal ? kProgressIntervalSeconds : kLogProgressIntervalSeconds;
   const Clock::time_point started = Clock::now();
   Clock::time_point last_report = started;
+  const int64_t first_step = system.step_count();
   // The progress line rates the last five minutes, not the run since its start.
   constexpr double kRateWindowSeconds = 300.0;
   RecentRate recent_rate(kRateWindowSeconds);
-  recent_rate.Add(0.0, system.step_count());
-  const int64_t first_step = system.step_count();
+  recent_rate.Add(0.0, first_step);
   const int32_t free_count = system.free_particle_count();
   int32_t frames_stage = -1;
   for (int i = 0; i < study.stages_size(); ++i) {
