@@ -397,7 +397,6 @@ void DemSystem::Rebuild(const HistoryMap* saved_histories, const RecordMap* save
   const int64_t pair_count = list_.pair_count();
   pair_history_.assign(pair_count, ContactHistory{});
   pair_force_.assign(pair_count, Eigen::Vector3d::Zero());
-  pair_torque_second_.assign(pair_count, Eigen::Vector3d::Zero());
   pair_touching_.assign(pair_count, 0);
   if (has_level_set_) {
     level_set_pair_records_.clear();
@@ -419,6 +418,12 @@ void DemSystem::Rebuild(const HistoryMap* saved_histories, const RecordMap* save
     }
     crossing_offsets_[j + 1] = static_cast<int64_t>(crossing_pairs_.size());
   }
+  const int64_t crossing_count = static_cast<int64_t>(crossing_pairs_.size());
+  pair_crossing_slot_.assign(pair_count, -1);
+  for (int64_t k = 0; k < crossing_count; ++k) pair_crossing_slot_[crossing_pairs_[k]] = k;
+  crossing_force_.assign(crossing_count, Eigen::Vector3d::Zero());
+  crossing_torque_second_.assign(crossing_count, Eigen::Vector3d::Zero());
+  crossing_pass_.assign(crossing_count, -1);
   if (carry_by_index) {
     // Particle k of the new order was particle order[k] of the old one; an old pair is stored
     // under its member first in memory, with its history seen from that member.
@@ -568,10 +573,11 @@ void DemSystem::ComputeForcesImpl(double closing_half_kick) {
   Particles& p = particles_;
   const int32_t block_size = force_block_size();
   const int32_t block_count = (n + block_size - 1) / block_size;
+  ++force_pass_;
 
   // Phase 1, per block of rows: contacts whose both members lie in the block scatter straight
   // into the block's force/torque accumulators (p.force / p.torque, zeroed first); contacts
-  // reaching into a later block leave their share for particle j in the pair's slots. The block
+  // reaching into a later block leave their share for particle j in its crossing slot. The block
   // size is a constant, so which pairs are "crossing" never depends on the thread count.
   double worst_ratio = 0.0;
   int64_t worst_pair = -1;
@@ -659,7 +665,7 @@ void DemSystem::ComputeForcesImpl(double closing_half_kick) {
             p.force[j] -= response.force;
             p.torque[j] += torque_j;
           } else {
-            pair_torque_second_[pair] = torque_j;
+            StoreCrossing(pair, response.force, torque_j);
           }
           const double ratio = overlap / std::min(p.radius[i], p.radius[j]);
           if (ratio > thread_worst_ratio) {
@@ -691,9 +697,9 @@ void DemSystem::ComputeForcesImpl(double closing_half_kick) {
     }
   }
 
-  // Phase 2, per particle: gravity, then the crossing contributions in pair order, then the
-  // block's own sum (with an LS body's walls), then a sphere's walls. A fixed association
-  // order, whatever the threads.
+  // Phase 2, per particle: gravity, then the crossing contributions in pair order (the crossing
+  // slots, read in turn), then the block's own sum (with an LS body's walls), then a sphere's
+  // walls. A fixed association order, whatever the threads.
   const int wall_count = static_cast<int>(walls_.size());
   const bool planar = settings_.dimension == 2;
   const double margin = OutsideDomainMargin();
@@ -707,10 +713,9 @@ void DemSystem::ComputeForcesImpl(double closing_half_kick) {
     Eigen::Vector3d force = p.mass[i] * settings_.gravity;
     Eigen::Vector3d torque = Eigen::Vector3d::Zero();
     for (int64_t k = crossing_offsets_[i]; k < crossing_offsets_[i + 1]; ++k) {
-      const int64_t pair = crossing_pairs_[k];
-      if (!pair_touching_[pair]) continue;
-      force -= pair_force_[pair];
-      torque += pair_torque_second_[pair];
+      if (crossing_pass_[k] != force_pass_) continue;  // not touching in this pass
+      force -= crossing_force_[k];
+      torque += crossing_torque_second_[k];
     }
     force += p.force[i];
     torque += p.torque[i];
@@ -828,7 +833,7 @@ double DemSystem::LevelSetPair(int32_t i, int32_t j, int64_t pair, int32_t block
     p.force[j] -= result.force;
     p.torque[j] += result.torque_second;
   } else {
-    pair_torque_second_[pair] = result.torque_second;
+    StoreCrossing(pair, result.force, result.torque_second);
   }
   return result.max_overlap / std::min(p.radius[i], p.radius[j]);
 }

@@ -300,11 +300,26 @@ class DemSystem {
   // Per-pair slots (see the determinism note above).
   std::vector<ContactHistory> pair_history_;
   std::vector<Eigen::Vector3d> pair_force_;          // on first member (touching pairs)
-  std::vector<Eigen::Vector3d> pair_torque_second_;  // crossing pairs only (ComputeForces)
   // Pairs whose first member lies in an earlier force block than the second, grouped by the
   // second member in increasing pair order (CSR), built with the neighbour list.
   std::vector<int64_t> crossing_offsets_;
   std::vector<int64_t> crossing_pairs_;
+  // A crossing pair's share for its second member, stored by crossing slot k (the CSR above)
+  // rather than by pair, so that phase 2 of the force pass reads it in order: phase 1 scatters
+  // the stores, which do not stall as scattered loads do. `crossing_pass_[k]` names the force
+  // pass that wrote slot k; only slots of the current pass (the pair touched) are summed.
+  std::vector<int64_t> pair_crossing_slot_;  // per pair: its k, or -1
+  std::vector<Eigen::Vector3d> crossing_force_;          // the pair's force on its first member
+  std::vector<Eigen::Vector3d> crossing_torque_second_;  // torque on its second member
+  std::vector<int64_t> crossing_pass_;
+  int64_t force_pass_ = 0;
+  void StoreCrossing(int64_t pair, const Eigen::Vector3d& force,
+                     const Eigen::Vector3d& torque_second) {
+    const int64_t k = pair_crossing_slot_[pair];
+    crossing_force_[k] = force;
+    crossing_torque_second_[k] = torque_second;
+    crossing_pass_[k] = force_pass_;
+  }
   std::vector<uint8_t> pair_touching_;
   // The list and pair state of the build before, for carrying histories over (Rebuild).
   VerletList previous_list_;

@@ -139,7 +139,6 @@ int64_t DemSystem::SpherePairRowsBatched(int32_t block_begin, int32_t block_end,
     Eigen::Vector3d* __restrict force_sum = p.force.data();
     Eigen::Vector3d* __restrict torque_sum = p.torque.data();
     Eigen::Vector3d* __restrict pair_force = pair_force_.data();
-    Eigen::Vector3d* __restrict pair_torque_second = pair_torque_second_.data();
     const double* __restrict fx = scratch.force[0].data();
     const double* __restrict fy = scratch.force[1].data();
     const double* __restrict fz = scratch.force[2].data();
@@ -172,7 +171,7 @@ int64_t DemSystem::SpherePairRowsBatched(int32_t block_begin, int32_t block_end,
           force_sum[j] -= force;
           torque_sum[j] += torque_j;
         } else {
-          pair_torque_second[pair] = torque_j;
+          StoreCrossing(pair, force, torque_j);
         }
         if (ratios[k] > thread_worst) {
           thread_worst = ratios[k];

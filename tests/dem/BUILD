@@ -69,6 +69,23 @@ cc_test(
     ],
 )
 
+# Pairs across force blocks: a 4,800-sphere periodic gas (three blocks), the same bits for any
+# thread count and kernel, and total momentum kept to round-off.
+cc_test(
+    name = "force_blocks_test",
+    size = "small",
+    srcs = ["force_blocks_test.cc"],
+    copts = ["-fopenmp"],
+    deps = [
+        ":dem_test_util",
+        "//granular/common:rng",
+        "//granular/sim:dem_system",
+        "@system_libs//:eigen",
+        "@system_libs//:gtest_main",
+        "@system_libs//:openmp",
+    ],
+)
+
 cc_test(
     name = "determinism_test",
     size = "small",
