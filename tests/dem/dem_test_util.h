@@ -51,6 +51,25 @@ inline PairParameters RestitutionContact(double normal_stiffness, double restitu
   return params;
 }
 
+// The determinism tests' frictional law: restitution damping, k_t = 2/7 k_n, sliding friction
+// 0.5 and EPSD2 rolling resistance 0.05, so that every force and torque term is exercised.
+inline PairParameters FrictionalRollingContact(double normal_stiffness, double restitution) {
+  PairParameters params = RestitutionContact(normal_stiffness, restitution);
+  params.tangential_stiffness = 2.0 / 7.0 * normal_stiffness;
+  params.sliding_friction = 0.5;
+  params.rolling_model = RollingModel::kEpsd2;
+  params.rolling_friction = 0.05;
+  return params;
+}
+
+// Time step = the damped contact time of two spheres of mass `mass` / 50.
+inline double FiftiethOfCollisionTime(double mass, double normal_stiffness, double restitution) {
+  const double effective_mass = 0.5 * mass;
+  return AnalyticCollisionTime(effective_mass, normal_stiffness,
+                               AnalyticDamping(restitution, effective_mass, normal_stiffness)) /
+         50.0;
+}
+
 // A pair table where every material pair uses `params`.
 inline PairTable UniformPairTable(int material_count, const PairParameters& params) {
   PairTable table(material_count);

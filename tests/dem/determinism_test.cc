@@ -32,20 +32,12 @@ Trajectory RunFallingPile(int threads, PairKernel kernel = PairKernel::kAuto,
   Particles particles = dem_test::BuildPile(spec, &total_mass);
   // Pack the layers 2.3 mm apart (> 2 r_max) from z = 1.15 mm: they collide at once.
   for (auto& x : particles.position) x.z() = 1.15e-3 + (x.z() - 1.5e-3) * (2.3 / 2.5);
-  PairParameters params = dem_test::RestitutionContact(stiffness, restitution);
-  params.tangential_stiffness = 2.0 / 7.0 * stiffness;
-  params.sliding_friction = 0.5;
-  params.rolling_model = RollingModel::kEpsd2;
-  params.rolling_friction = 0.05;
+  const PairParameters params = dem_test::FrictionalRollingContact(stiffness, restitution);
 
   SystemSettings settings;
   settings.box = dem_test::PileBox(spec);
   settings.gravity = Eigen::Vector3d(0, 0, -9.81);
-  const double m_min = dem_test::SphereMass(spec.r_min, spec.density);
-  settings.time_step = dem_test::AnalyticCollisionTime(
-                           0.5 * m_min, stiffness,
-                           dem_test::AnalyticDamping(restitution, 0.5 * m_min, stiffness)) /
-                       50.0;
+  settings.time_step = dem_test::FiftiethOfCollisionTime(dem_test::SphereMass(spec.r_min, spec.density), stiffness, restitution);
   settings.neighbor_skin = 0.2e-3;
   settings.threads = threads;
   settings.pair_kernel = kernel;

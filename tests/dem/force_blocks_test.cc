@@ -65,22 +65,14 @@ GasRun RunGas(int threads, PairKernel kernel = PairKernel::kAuto) {
     }
   }
   const double stiffness = 1000.0, restitution = 0.5;
-  PairParameters params = dem_test::RestitutionContact(stiffness, restitution);
-  params.tangential_stiffness = 2.0 / 7.0 * stiffness;
-  params.sliding_friction = 0.5;
-  params.rolling_model = RollingModel::kEpsd2;
-  params.rolling_friction = 0.05;
+  const PairParameters params = dem_test::FrictionalRollingContact(stiffness, restitution);
 
   SystemSettings settings;
   settings.box.min = Eigen::Vector3d::Zero();
   settings.box.max = Eigen::Vector3d(kSitesX, kSitesY, kSitesZ) * kSpacing;
   for (bool& periodic : settings.box.periodic) periodic = true;
   settings.gravity = Eigen::Vector3d::Zero();
-  const double m_min = dem_test::SphereMass(kRadiusMin, kDensity);
-  settings.time_step = dem_test::AnalyticCollisionTime(
-                           0.5 * m_min, stiffness,
-                           dem_test::AnalyticDamping(restitution, 0.5 * m_min, stiffness)) /
-                       50.0;
+  settings.time_step = dem_test::FiftiethOfCollisionTime(dem_test::SphereMass(kRadiusMin, kDensity), stiffness, restitution);
   settings.neighbor_skin = 0.2e-3;
   settings.threads = threads;
   settings.pair_kernel = kernel;
