@@ -409,18 +409,16 @@ void DemSystem::Rebuild(const HistoryMap* saved_histories, const RecordMap* save
   const int32_t n = particles_.size();
   const int32_t block_size = force_block_size();
   crossing_offsets_.assign(n + 1, 0);
-  crossing_pairs_.clear();
+  pair_crossing_slot_.assign(pair_count, -1);
+  int64_t crossing_count = 0;
   for (int32_t j = 0; j < n; ++j) {
     const int32_t block_begin = (j / block_size) * block_size;
     for (int64_t k = list_.transposed_begin(j); k < list_.transposed_begin(j + 1); ++k) {
       const int64_t pair = list_.transposed_pair(k);
-      if (list_.first_of(pair) < block_begin) crossing_pairs_.push_back(pair);
+      if (list_.first_of(pair) < block_begin) pair_crossing_slot_[pair] = crossing_count++;
     }
-    crossing_offsets_[j + 1] = static_cast<int64_t>(crossing_pairs_.size());
+    crossing_offsets_[j + 1] = crossing_count;
   }
-  const int64_t crossing_count = static_cast<int64_t>(crossing_pairs_.size());
-  pair_crossing_slot_.assign(pair_count, -1);
-  for (int64_t k = 0; k < crossing_count; ++k) pair_crossing_slot_[crossing_pairs_[k]] = k;
   crossing_force_.assign(crossing_count, Eigen::Vector3d::Zero());
   crossing_torque_second_.assign(crossing_count, Eigen::Vector3d::Zero());
   crossing_pass_.assign(crossing_count, -1);

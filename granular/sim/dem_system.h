@@ -300,15 +300,15 @@ class DemSystem {
   // Per-pair slots (see the determinism note above).
   std::vector<ContactHistory> pair_history_;
   std::vector<Eigen::Vector3d> pair_force_;          // on first member (touching pairs)
-  // Pairs whose first member lies in an earlier force block than the second, grouped by the
-  // second member in increasing pair order (CSR), built with the neighbour list.
+  // Crossing pairs (the first member in an earlier force block than the second) get slots k
+  // grouped by the second member, in increasing pair order within a group; particle j's are
+  // [crossing_offsets_[j], crossing_offsets_[j + 1]). Built with the neighbour list.
   std::vector<int64_t> crossing_offsets_;
-  std::vector<int64_t> crossing_pairs_;
-  // A crossing pair's share for its second member, stored by crossing slot k (the CSR above)
-  // rather than by pair, so that phase 2 of the force pass reads it in order: phase 1 scatters
-  // the stores, which do not stall as scattered loads do. `crossing_pass_[k]` names the force
-  // pass that wrote slot k; only slots of the current pass (the pair touched) are summed.
-  std::vector<int64_t> pair_crossing_slot_;  // per pair: its k, or -1
+  std::vector<int64_t> pair_crossing_slot_;  // per pair: its slot k, or -1
+  // A crossing pair's share for its second member, stored by slot rather than by pair, so that
+  // phase 2 of the force pass reads it in order: phase 1 scatters the stores, which do not
+  // stall as scattered loads do. `crossing_pass_[k]` names the force pass that wrote slot k;
+  // only slots of the current pass (the pair touched) are summed.
   std::vector<Eigen::Vector3d> crossing_force_;          // the pair's force on its first member
   std::vector<Eigen::Vector3d> crossing_torque_second_;  // torque on its second member
   std::vector<int64_t> crossing_pass_;
