@@ -97,6 +97,29 @@ bool SameBits(const std::vector<T>& a, const std::vector<T>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
 }
 
+// The state a determinism test compares: every particle's motion at the end, sorted by id,
+// and the pair contacts summed over the steps.
+struct Trajectory {
+  std::vector<Eigen::Vector3d> positions, velocities, angular_velocities;
+  int64_t contacts = 0;
+};
+
+// Copies `system`'s final positions and velocities into `trajectory` (contacts untouched).
+inline void RecordFinalState(const DemSystem& system, Trajectory* trajectory) {
+  const Snapshot snapshot = system.MakeSnapshot(false);  // sorted by id
+  trajectory->positions = snapshot.particles.positions;
+  trajectory->velocities = snapshot.particles.velocities;
+  trajectory->angular_velocities = snapshot.particles.angular_velocities;
+}
+
+inline void ExpectSameTrajectory(const Trajectory& a, const Trajectory& b, const char* what) {
+  EXPECT_TRUE(SameBits(a.positions, b.positions)) << what << ": positions differ";
+  EXPECT_TRUE(SameBits(a.velocities, b.velocities)) << what << ": velocities differ";
+  EXPECT_TRUE(SameBits(a.angular_velocities, b.angular_velocities))
+      << what << ": angular velocities differ";
+  EXPECT_EQ(a.contacts, b.contacts) << what;
+}
+
 // A closed (non-periodic) box of half-width `half` around the origin.
 inline PeriodicBox OpenBox(double half) {
   PeriodicBox box;

@@ -18,10 +18,7 @@
 namespace granular {
 namespace {
 
-struct Trajectory {
-  std::vector<Eigen::Vector3d> positions, velocities, angular_velocities;
-  int64_t contacts = 0;
-};
+using dem_test::Trajectory;
 
 Trajectory RunFallingPile(int threads, PairKernel kernel = PairKernel::kAuto,
                           std::string* kernel_name = nullptr) {
@@ -37,7 +34,8 @@ Trajectory RunFallingPile(int threads, PairKernel kernel = PairKernel::kAuto,
   SystemSettings settings;
   settings.box = dem_test::PileBox(spec);
   settings.gravity = Eigen::Vector3d(0, 0, -9.81);
-  settings.time_step = dem_test::FiftiethOfCollisionTime(dem_test::SphereMass(spec.r_min, spec.density), stiffness, restitution);
+  settings.time_step = dem_test::FiftiethOfCollisionTime(
+      dem_test::SphereMass(spec.r_min, spec.density), stiffness, restitution);
   settings.neighbor_skin = 0.2e-3;
   settings.threads = threads;
   settings.pair_kernel = kernel;
@@ -55,22 +53,10 @@ Trajectory RunFallingPile(int threads, PairKernel kernel = PairKernel::kAuto,
     if (!status.ok()) break;
     result.contacts += system.ContactCount();
   }
-  const Snapshot snapshot = system.MakeSnapshot(false);  // sorted by id
-  result.positions = snapshot.particles.positions;
-  result.velocities = snapshot.particles.velocities;
-  result.angular_velocities = snapshot.particles.angular_velocities;
+  dem_test::RecordFinalState(system, &result);
   return result;
 }
 
-using dem_test::SameBits;
-
-void ExpectIdentical(const Trajectory& a, const Trajectory& b, const char* what) {
-  EXPECT_TRUE(SameBits(a.positions, b.positions)) << what << ": positions differ";
-  EXPECT_TRUE(SameBits(a.velocities, b.velocities)) << what << ": velocities differ";
-  EXPECT_TRUE(SameBits(a.angular_velocities, b.angular_velocities))
-      << what << ": angular velocities differ";
-  EXPECT_EQ(a.contacts, b.contacts) << what;
-}
 
 TEST(DeterminismTest, BitwiseIdenticalForOneTwoFourThreadsAndRepeats) {
   const Trajectory one = RunFallingPile(1);
@@ -79,9 +65,9 @@ TEST(DeterminismTest, BitwiseIdenticalForOneTwoFourThreadsAndRepeats) {
   const Trajectory four_again = RunFallingPile(4);
   // Non-trivial: on average more than 10 pair contacts per step (measured ~23).
   EXPECT_GT(one.contacts, 2000 * 10);
-  ExpectIdentical(one, two, "1 vs 2 threads");
-  ExpectIdentical(one, four, "1 vs 4 threads");
-  ExpectIdentical(four, four_again, "4 threads, repeated");
+  dem_test::ExpectSameTrajectory(one, two, "1 vs 2 threads");
+  dem_test::ExpectSameTrajectory(one, four, "1 vs 4 threads");
+  dem_test::ExpectSameTrajectory(four, four_again, "4 threads, repeated");
 }
 
 // The batch kernels (hooke_batch.h) promise the scalar kernel's bits on every instruction set;
@@ -93,13 +79,13 @@ TEST(DeterminismTest, EveryPairKernelGivesTheScalarKernelsBits) {
   EXPECT_EQ(name, "scalar");
   const Trajectory sse2 = RunFallingPile(1, PairKernel::kSse2, &name);
   EXPECT_EQ(name, "sse2");
-  ExpectIdentical(scalar, sse2, "scalar vs sse2 kernel");
+  dem_test::ExpectSameTrajectory(scalar, sse2, "scalar vs sse2 kernel");
   const Trajectory avx2 = RunFallingPile(2, PairKernel::kAvx2, &name);
   std::printf("PairKernel::kAvx2 ran as %s\n", name.c_str());
-  ExpectIdentical(scalar, avx2, "scalar vs avx2 kernel (2 threads)");
+  dem_test::ExpectSameTrajectory(scalar, avx2, "scalar vs avx2 kernel (2 threads)");
   const Trajectory avx512 = RunFallingPile(1, PairKernel::kAvx512, &name);
   std::printf("PairKernel::kAvx512 ran as %s\n", name.c_str());
-  ExpectIdentical(scalar, avx512, "scalar vs avx512 kernel");
+  dem_test::ExpectSameTrajectory(scalar, avx512, "scalar vs avx512 kernel");
 }
 
 }  // namespace

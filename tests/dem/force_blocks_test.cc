@@ -13,7 +13,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <string>
 #include <vector>
 
 #include "gtest/gtest.h"
@@ -32,8 +31,7 @@ constexpr double kSpeed = 0.5;                               // velocity compone
 constexpr int kSteps = 1500;
 
 struct GasRun {
-  std::vector<Eigen::Vector3d> positions, velocities, angular_velocities;
-  int64_t contacts = 0;
+  dem_test::Trajectory trajectory;
   int32_t particles = 0;
   double momentum_scale = 0.0;  // Σ m|v| at the start [kg m/s]
   double worst_momentum_drift = 0.0;  // max over steps of |P(t) - P(0)| [kg m/s]
@@ -72,7 +70,8 @@ GasRun RunGas(int threads, PairKernel kernel = PairKernel::kAuto) {
   settings.box.max = Eigen::Vector3d(kSitesX, kSitesY, kSitesZ) * kSpacing;
   for (bool& periodic : settings.box.periodic) periodic = true;
   settings.gravity = Eigen::Vector3d::Zero();
-  settings.time_step = dem_test::FiftiethOfCollisionTime(dem_test::SphereMass(kRadiusMin, kDensity), stiffness, restitution);
+  settings.time_step = dem_test::FiftiethOfCollisionTime(dem_test::SphereMass(kRadiusMin, kDensity),
+                                                         stiffness, restitution);
   settings.neighbor_skin = 0.2e-3;
   settings.threads = threads;
   settings.pair_kernel = kernel;
@@ -90,30 +89,23 @@ GasRun RunGas(int threads, PairKernel kernel = PairKernel::kAuto) {
     const absl::Status status = system.Step();
     EXPECT_TRUE(status.ok()) << status.ToString();
     if (!status.ok()) break;
-    run.contacts += system.ContactCount();
+    run.trajectory.contacts += system.ContactCount();
     run.worst_momentum_drift = std::max(
         run.worst_momentum_drift, (TotalMomentum(system.particles()) - start_momentum).norm());
   }
-  const Snapshot snapshot = system.MakeSnapshot(false);  // sorted by id
-  run.positions = snapshot.particles.positions;
-  run.velocities = snapshot.particles.velocities;
-  run.angular_velocities = snapshot.particles.angular_velocities;
+  dem_test::RecordFinalState(system, &run.trajectory);
   return run;
 }
 
-void ExpectIdentical(const GasRun& a, const GasRun& b, const std::string& what) {
-  EXPECT_TRUE(dem_test::SameBits(a.positions, b.positions)) << what << ": positions differ";
-  EXPECT_TRUE(dem_test::SameBits(a.velocities, b.velocities)) << what << ": velocities differ";
-  EXPECT_TRUE(dem_test::SameBits(a.angular_velocities, b.angular_velocities))
-      << what << ": angular velocities differ";
-  EXPECT_EQ(a.contacts, b.contacts) << what;
+void ExpectIdentical(const GasRun& a, const GasRun& b, const char* what) {
+  dem_test::ExpectSameTrajectory(a.trajectory, b.trajectory, what);
 }
 
 TEST(ForceBlocksTest, SameBitsForAnyThreadCountAndKernelAcrossBlocks) {
   const GasRun one = RunGas(1);
   // Three blocks, and a gas that collides: on average > 300 contacts per step (measured 560).
   EXPECT_GT(one.particles, 2 * DemSystem::kForceBlockSize);
-  EXPECT_GT(one.contacts, int64_t{300} * kSteps);
+  EXPECT_GT(one.trajectory.contacts, int64_t{300} * kSteps);
   ExpectIdentical(one, RunGas(2), "1 vs 2 threads");
   ExpectIdentical(one, RunGas(4), "1 vs 4 threads");
   ExpectIdentical(one, RunGas(2, PairKernel::kScalar), "batched (1 thread) vs scalar (2)");
@@ -123,7 +115,7 @@ TEST(ForceBlocksTest, MomentumConservedAcrossBlocks) {
   for (const PairKernel kernel : {PairKernel::kAuto, PairKernel::kScalar}) {
     const GasRun run = RunGas(2, kernel);
     std::printf("kernel %d: %.1f contacts per step, worst |P(t) - P(0)| / sum m|v| = %.3g\n",
-                static_cast<int>(kernel), static_cast<double>(run.contacts) / kSteps,
+                static_cast<int>(kernel), static_cast<double>(run.trajectory.contacts) / kSteps,
                 run.worst_momentum_drift / run.momentum_scale);
     EXPECT_LE(run.worst_momentum_drift, 1e-12 * run.momentum_scale)
         << "kernel " << static_cast<int>(kernel) << ": |P(t) - P(0)| reached "
